@@ -1,0 +1,4 @@
+find_package(benchmark REQUIRED)
+file(GLOB KINERR_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+add_executable(kinerr_bench ${KINERR_BENCH_SOURCES})
+target_link_libraries(kinerr_bench PRIVATE kinerr::kinerr benchmark::benchmark_main)

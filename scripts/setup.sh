@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Installs what kinerr needs to build, test and benchmark on Debian 12 (run as root).
+# Idempotent: packages that are already present are left alone.
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config
+  libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  libcairo2-dev fonts-dejavu-core libboost-math-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  pybind11-dev python3-pybind11 python3-dev
+  python3-numpy python3-scipy python3-matplotlib python3-mpmath python3-pytest
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -q
+  apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi

@@ -1,0 +1,24 @@
+add_library(kinerr
+  bessel.cpp
+  grid.cpp
+  io.cpp
+  joint_error.cpp
+  plot.cpp
+  se2_chain.cpp
+  se2_sampling.cpp
+  se2_spectrum.cpp
+  se2_synthesis.cpp
+)
+add_library(kinerr::kinerr ALIAS kinerr)
+target_compile_features(kinerr PUBLIC cxx_std_20)
+set_target_properties(kinerr PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(kinerr PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(kinerr
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE yaml-cpp PkgConfig::CAIRO Threads::Threads)
+if(KINERR_IS_TOP_LEVEL)
+  target_compile_options(kinerr PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+    -Wno-sign-conversion $<$<BOOL:${KINERR_WARNINGS_AS_ERRORS}>:-Werror>)
+endif()

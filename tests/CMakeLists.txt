@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per test file; a new tests/test_*.cpp joins the suite without editing this file.
+file(GLOB KINERR_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(source IN LISTS KINERR_TEST_SOURCES)
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE kinerr::kinerr GTest::gtest_main GTest::gmock)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    KINERR_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    KINERR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endforeach()
+
+if(TARGET kinerr_cli)
+  file(GLOB KINERR_CLI_TEST_SCRIPTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_*.sh)
+  foreach(script IN LISTS KINERR_CLI_TEST_SCRIPTS)
+    get_filename_component(name ${script} NAME_WE)
+    add_test(NAME cli_${name} COMMAND bash ${script} $<TARGET_FILE:kinerr_cli>
+             ${PROJECT_SOURCE_DIR})
+    set_tests_properties(cli_${name} PROPERTIES TIMEOUT 900)
+  endforeach()
+endif()
