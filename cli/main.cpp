@@ -1,1 +1,128 @@
-int main() { return 0; }
+// kinerr command-line tool. Library exceptions are turned into a one-line message and an exit
+// code here, once: 2 for bad input (configuration, parameters, limits), 1 for anything else.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "kinerr/config.hpp"
+#include "kinerr/errors.hpp"
+#include "kinerr/io.hpp"
+#include "kinerr/plot.hpp"
+#include "kinerr/run.hpp"
+
+namespace {
+
+constexpr int kExitBadInput = 2;
+constexpr int kExitFailure = 1;
+
+/// `kinerr paper`: the paper's Figures 2 and 3 and a table comparing the methods.
+int run_paper(const std::filesystem::path& out_dir) {
+  struct Case {
+    double sigma2;
+    const char* figure;
+  };
+  std::ostringstream table;
+  table << std::fixed;
+  table << "Paper section 4: 3 links, L = 1, theta0 = 30 deg, eq. 9 convention, M = 10, "
+           "p_k = 0.2k (k = 1..300)\n"
+           "Cartesian grid [-3.2, 3.2]^2, 160 x 160 cells; Fourier = point values at cell centres, "
+           "brute force (60^3 quantile poses) and Monte Carlo (1e7) = cell averages\n\n";
+  table << "sigma2  method        time [ms]   mass     most neg.   L1 vs brute  TV vs brute  L1 vs MC\n";
+  nlohmann::json report;
+  for (const Case c : {Case{0.1, "figure2"}, Case{0.3, "figure3"}}) {
+    const kinerr::RunConfig config = kinerr::paper_run_config(c.sigma2);
+    const kinerr::RunResult result = kinerr::execute_run(config);
+    kinerr::RunConfig written = config;
+    written.outputs.png = false;  // the paper's own two-panel figure is drawn below
+    kinerr::RunResult to_write = result;
+    to_write.config = written;
+    kinerr::write_run_outputs(to_write, out_dir);
+
+    const auto& fourier = result.densities.at("fourier").at("cartesian");
+    const auto& brute = result.densities.at("brute_force").at("cartesian");
+    const auto& mc = result.densities.at("monte_carlo").at("cartesian");
+    kinerr::DensityFigure figure;
+    std::ostringstream title;
+    title << "Marginal error density p(x, y), sigma^2 = " << c.sigma2 << " (paper Fig. "
+          << (c.sigma2 < 0.2 ? 2 : 3) << ")";
+    figure.title = title.str();
+    figure.panels = {{&fourier, "Fourier propagation (M = 10)"}, {&brute, "Brute force (60^3)"}};
+    figure.circles = {{0.0, 0.0, 3.0, "workspace r = 3L"}};
+    figure.colorbar_label = "p(x, y)";
+    const auto png = out_dir / (std::string(c.figure) + "-sigma2-" + (c.sigma2 < 0.2 ? "0.1" : "0.3") + ".png");
+    kinerr::write_density_figure(png, figure);
+
+    for (const std::string method : {"fourier", "brute_force", "monte_carlo"}) {
+      const auto& d = result.densities.at(method).at("cartesian");
+      table << std::setprecision(1) << std::setw(6) << c.sigma2 << "  " << std::left << std::setw(12) << method
+            << std::right << std::setw(11) << std::setprecision(1) << result.seconds.at(method) * 1e3
+            << std::setw(10) << std::setprecision(4) << kinerr::total_mass(d) << std::setw(12)
+            << std::setprecision(4) << kinerr::most_negative(d);
+      if (method != "brute_force") {
+        const double l1 = kinerr::l1_distance(d, brute);
+        table << std::setw(13) << l1 << std::setw(13) << 0.5 * l1;
+      } else {
+        table << std::setw(13) << "-" << std::setw(13) << "-";
+      }
+      if (method != "monte_carlo") table << std::setw(10) << kinerr::l1_distance(d, mc);
+      else table << std::setw(10) << "-";
+      table << "\n";
+    }
+    report[config.name] = {{"seconds", result.seconds}, {"comparison", kinerr::compare_methods(result)},
+                           {"figure", png.filename().string()}};
+  }
+  table << "\nFigures and densities written to " << out_dir.string() << "\n";
+  kinerr::write_file_atomically(out_dir / "paper-report.json", report.dump(2) + "\n");
+  std::cout << table.str();
+  return 0;
+}
+
+int run_config(const std::filesystem::path& config_path, const std::filesystem::path& out_dir) {
+  const kinerr::RunConfig config = kinerr::load_run_config(config_path);
+  const kinerr::RunResult result = kinerr::execute_run(config);
+  kinerr::write_run_outputs(result, out_dir);
+  std::cout << kinerr::format_summary(result) << "outputs written to " << out_dir.string() << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"kinerr: how joint errors of a serial arm accumulate at its end effector, as a "
+               "probability density on SE(2) (Wang & Chirikjian's motion-group Fourier method)"};
+  app.require_subcommand(1);
+  std::filesystem::path out_dir = "out";
+  std::filesystem::path config_path;
+
+  auto* paper = app.add_subcommand("paper", "Reproduce the paper's Figures 2 and 3 with a comparison table");
+  paper->add_option("--out", out_dir, "output directory")->capture_default_str();
+  auto* run = app.add_subcommand("run", "Run a configuration file (YAML)");
+  run->add_option("config", config_path, "configuration file")->required();
+  run->add_option("--out", out_dir, "output directory")->capture_default_str();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitBadInput;
+  }
+  try {
+    if (*paper) return run_paper(out_dir);
+    return run_config(config_path, out_dir);
+  } catch (const kinerr::ConfigError& e) {
+    std::cerr << "kinerr: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const kinerr::InvalidInput& e) {
+    std::cerr << "kinerr: " << (config_path.empty() ? "" : config_path.string() + ": ") << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const kinerr::ResourceLimit& e) {
+    std::cerr << "kinerr: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "kinerr: error: " << e.what() << "\n";
+    return kExitFailure;
+  }
+}

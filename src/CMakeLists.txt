@@ -1,9 +1,11 @@
 add_library(kinerr
   bessel.cpp
+  config.cpp
   grid.cpp
   io.cpp
   joint_error.cpp
   plot.cpp
+  run.cpp
   se2_chain.cpp
   se2_sampling.cpp
   se2_spectrum.cpp

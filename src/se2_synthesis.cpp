@@ -1,0 +1,331 @@
+#include "kinerr/se2_synthesis.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "kinerr/errors.hpp"
+
+namespace kinerr {
+
+namespace {
+
+using cd = std::complex<double>;
+constexpr double pi = std::numbers::pi;
+
+/// i^k for any integer k.
+cd i_power(int k) {
+  switch (((k % 4) + 4) % 4) {
+    case 0: return {1.0, 0.0};
+    case 1: return {0.0, 1.0};
+    case 2: return {-1.0, 0.0};
+    default: return {0.0, -1.0};
+  }
+}
+
+double parity(int order) { return (order % 2 == 0) ? 1.0 : -1.0; }
+
+void require_row_shape(const SE2SpectrumPlan& plan, const Eigen::MatrixXcd& row) {
+  if (row.rows() != static_cast<Eigen::Index>(plan.node_count()) || row.cols() != plan.dimension())
+    throw InvalidInput("position_row", "shape does not match the plan (nodes x (2M+1))");
+}
+
+/// Barycentric weights (-1)^i C(q-1, i) of Lagrange interpolation on q equispaced nodes.
+std::vector<double> equispaced_barycentric_weights(int q) {
+  std::vector<double> w(static_cast<std::size_t>(q));
+  double binomial = 1.0;
+  for (int i = 0; i < q; ++i) {
+    w[static_cast<std::size_t>(i)] = (i % 2 ? -1.0 : 1.0) * binomial;
+    binomial = binomial * (q - 1 - i) / (i + 1);
+  }
+  return w;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+SE2PolarSynthesis::SE2PolarSynthesis(const SE2SpectrumPlan& plan, const GridDensity& polar_grid)
+    : template_(polar_grid), band_limit_(plan.band_limit()), node_count_(plan.node_count()) {
+  if (polar_grid.kind != GridKind::polar_rphi || polar_grid.axes.size() != 2)
+    throw InvalidInput("grid", "the polar synthesis needs a polar_rphi grid");
+  const Axis& r_axis = polar_grid.axes[0];
+  const Axis& phi_axis = polar_grid.axes[1];
+  r_axis.validate();
+  phi_axis.validate();
+  if (r_axis.start < 0.0) throw InvalidInput("grid.r.start", "must be >= 0");
+  template_.values.clear();
+
+  const auto r_count = static_cast<Eigen::Index>(r_axis.count);
+  const auto nodes = static_cast<Eigen::Index>(node_count_);
+  std::vector<double> arguments(r_axis.count * node_count_);
+  for (std::size_t j = 0; j < r_axis.count; ++j)
+    for (std::size_t k = 0; k < node_count_; ++k)
+      arguments[j * node_count_ + k] = r_axis.value(j) * plan.node(k);
+  const BesselTable bessel(band_limit_, arguments);
+
+  radial_.assign(static_cast<std::size_t>(band_limit_ + 1), Eigen::MatrixXd(r_count, nodes));
+  const auto& mu = plan.quadrature().weights;
+  for (Eigen::Index j = 0; j < r_count; ++j)
+    for (Eigen::Index k = 0; k < nodes; ++k) {
+      const std::size_t i = static_cast<std::size_t>(j) * node_count_ + static_cast<std::size_t>(k);
+      for (int n = 0; n <= band_limit_; ++n)
+        radial_[static_cast<std::size_t>(n)](j, k) = mu[static_cast<std::size_t>(k)] * bessel.at(i, n);
+    }
+
+  const auto phi_count = static_cast<Eigen::Index>(phi_axis.count);
+  angular_.resize(2 * band_limit_ + 1, phi_count);
+  for (Eigen::Index l = 0; l < phi_count; ++l) {
+    const double phi = phi_axis.value(static_cast<std::size_t>(l));
+    angular_(0, l) = 1.0 / (2 * pi);
+    for (int n = 1; n <= band_limit_; ++n) {
+      angular_(n, l) = 2.0 * std::cos(n * phi) / (2 * pi);
+      angular_(band_limit_ + n, l) = 2.0 * std::sin(n * phi) / (2 * pi);
+    }
+  }
+}
+
+GridDensity SE2PolarSynthesis::execute(const Eigen::MatrixXcd& position_row) const {
+  if (position_row.rows() != static_cast<Eigen::Index>(node_count_) ||
+      position_row.cols() != 2 * band_limit_ + 1)
+    throw InvalidInput("position_row", "shape does not match the synthesis plan");
+  const Eigen::Index r_count = radial_.front().rows();
+  // Real coefficient matrix [Re a_0, Re a_1..a_M, Im a_1..a_M] per radius, where
+  // a_n(r) = i^(-n) int f^_0n(p) J_{-n}(p r) p dp and J_{-n} = (-1)^n J_n.
+  Eigen::MatrixXd coefficients(r_count, 2 * band_limit_ + 1);
+  Eigen::MatrixXd column(static_cast<Eigen::Index>(node_count_), 2);
+  Eigen::MatrixXd sums(r_count, 2);
+  for (int n = 0; n <= band_limit_; ++n) {
+    column.col(0) = position_row.col(n + band_limit_).real();
+    column.col(1) = position_row.col(n + band_limit_).imag();
+    sums.noalias() = radial_[static_cast<std::size_t>(n)] * column;
+    const cd factor = i_power(-n) * parity(n);
+    for (Eigen::Index j = 0; j < r_count; ++j) {
+      const cd a = factor * cd(sums(j, 0), sums(j, 1));
+      coefficients(j, n) = a.real();
+      if (n > 0) coefficients(j, band_limit_ + n) = a.imag();
+    }
+  }
+  GridDensity out = template_;
+  out.values.resize(out.size());
+  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> values(
+      out.values.data(), r_count, angular_.cols());
+  values.noalias() = coefficients * angular_;
+  out.method = "fourier";
+  out.sampling = "point values";
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+SE2RadialTable::SE2RadialTable(const RadialQuadrature& quadrature,
+                               const Eigen::MatrixXcd& coefficients, std::vector<int> orders,
+                               double r_max)
+    : nodes_(quadrature.nodes),
+      weights_(quadrature.weights),
+      coefficients_(coefficients),
+      orders_(std::move(orders)),
+      r_max_(r_max) {
+  if (!std::isfinite(r_max) || !(r_max > 0.0)) throw InvalidInput("r_max", "must be finite and > 0");
+  if (coefficients.rows() != static_cast<Eigen::Index>(nodes_.size()) ||
+      coefficients.cols() != static_cast<Eigen::Index>(orders_.size()))
+    throw InvalidInput("coefficients", "must have one row per node and one column per order");
+  for (int o : orders_) max_order_ = std::max(max_order_, std::abs(o));
+  const double pmax = std::max(quadrature.pmax(), 1e-300);
+  step_ = std::min(kStepTimesPmax / pmax, r_max);
+  margin_ = static_cast<std::size_t>(kInterpolationOrder / 2 + 1);
+  count_ = static_cast<std::size_t>(std::ceil(r_max / step_)) + 2 * margin_ + 1;
+  const std::size_t cols = orders_.size();
+  table_.resize(count_ * cols);
+  for (std::size_t j = 0; j < count_; ++j) {
+    const double r = (static_cast<double>(j) - static_cast<double>(margin_)) * step_;
+    direct(r, table_.data() + j * cols);
+  }
+}
+
+void SE2RadialTable::direct(double r, std::complex<double>* out) const {
+  const std::size_t cols = orders_.size();
+  std::vector<double> bessel(static_cast<std::size_t>(max_order_) + 1);
+  for (std::size_t c = 0; c < cols; ++c) out[c] = 0.0;
+  for (std::size_t k = 0; k < nodes_.size(); ++k) {
+    bessel_j_orders(max_order_, nodes_[k] * r, bessel);
+    for (std::size_t c = 0; c < cols; ++c) {
+      const int o = orders_[c];
+      const double j = o >= 0 ? bessel[static_cast<std::size_t>(o)]
+                              : parity(o) * bessel[static_cast<std::size_t>(-o)];
+      out[c] += (weights_[k] * j) * coefficients_(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(c));
+    }
+  }
+}
+
+void SE2RadialTable::evaluate(double r, std::complex<double>* out) const {
+  const std::size_t cols = orders_.size();
+  const double t = r / step_ + static_cast<double>(margin_);
+  const int q = kInterpolationOrder;
+  const auto base = static_cast<long>(std::floor(t)) - (q / 2 - 1);
+  if (!(r >= 0.0) || base < 0 || base + q > static_cast<long>(count_)) {
+    direct(r, out);
+    return;
+  }
+  static const std::vector<double> barycentric = equispaced_barycentric_weights(q);
+  double lambda[kInterpolationOrder];
+  double total = 0.0;
+  for (int i = 0; i < q; ++i) {
+    const double offset = t - static_cast<double>(base + i);
+    if (offset == 0.0) {
+      const cd* row = table_.data() + static_cast<std::size_t>(base + i) * cols;
+      std::copy(row, row + cols, out);
+      return;
+    }
+    lambda[i] = barycentric[static_cast<std::size_t>(i)] / offset;
+    total += lambda[i];
+  }
+  for (std::size_t c = 0; c < cols; ++c) out[c] = 0.0;
+  for (int i = 0; i < q; ++i) {
+    const cd* row = table_.data() + static_cast<std::size_t>(base + i) * cols;
+    const double w = lambda[i] / total;
+    for (std::size_t c = 0; c < cols; ++c) out[c] += w * row[c];
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+namespace {
+Eigen::MatrixXcd position_coefficients(const SE2SpectrumPlan& plan, const Eigen::MatrixXcd& row) {
+  require_row_shape(plan, row);
+  const int band = plan.band_limit();
+  Eigen::MatrixXcd c(row.rows(), band + 1);
+  for (int n = 0; n <= band; ++n) c.col(n) = i_power(-n) * row.col(n + band);
+  return c;
+}
+
+std::vector<int> position_orders(int band) {
+  std::vector<int> orders;
+  for (int n = 0; n <= band; ++n) orders.push_back(-n);  // J_{-n}
+  return orders;
+}
+}  // namespace
+
+SE2PositionDensity::SE2PositionDensity(const SE2SpectrumPlan& plan,
+                                       const Eigen::MatrixXcd& position_row, double r_max)
+    : band_limit_(plan.band_limit()),
+      table_(plan.quadrature(), position_coefficients(plan, position_row),
+             position_orders(plan.band_limit()), r_max) {}
+
+double SE2PositionDensity::synthesize(const std::complex<double>* a, double phi) const {
+  double sum = a[0].real();
+  const cd step = std::polar(1.0, -phi);
+  cd phase = 1.0;
+  for (int n = 1; n <= band_limit_; ++n) {
+    phase *= step;
+    if (n % 64 == 0) phase = std::polar(1.0, -n * phi);  // keep the recurrence from drifting
+    sum += 2.0 * (a[n] * phase).real();
+  }
+  return sum / (2 * pi);
+}
+
+double SE2PositionDensity::operator()(double x, double y) const {
+  std::vector<cd> a(static_cast<std::size_t>(band_limit_) + 1);
+  table_.evaluate(std::hypot(x, y), a.data());
+  return synthesize(a.data(), std::atan2(y, x));
+}
+
+double SE2PositionDensity::direct(double x, double y) const {
+  std::vector<cd> a(static_cast<std::size_t>(band_limit_) + 1);
+  table_.direct(std::hypot(x, y), a.data());
+  return synthesize(a.data(), std::atan2(y, x));
+}
+
+GridDensity SE2PositionDensity::on_grid(const GridDensity& cartesian_grid) const {
+  if (cartesian_grid.kind != GridKind::cartesian_xy || cartesian_grid.axes.size() != 2)
+    throw InvalidInput("grid", "needs a cartesian_xy grid");
+  GridDensity out = cartesian_grid;
+  out.allocate();
+  const Axis &x_axis = out.axes[0], &y_axis = out.axes[1];
+  std::vector<cd> a(static_cast<std::size_t>(band_limit_) + 1);
+  for (std::size_t i = 0; i < x_axis.count; ++i)
+    for (std::size_t j = 0; j < y_axis.count; ++j) {
+      const double x = x_axis.value(i), y = y_axis.value(j);
+      table_.evaluate(std::hypot(x, y), a.data());
+      out.values[i * y_axis.count + j] = synthesize(a.data(), std::atan2(y, x));
+    }
+  out.method = "fourier";
+  out.sampling = "point values";
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+GridDensity orientation_marginal(std::span<const std::complex<double>> coefficients,
+                                 const GridDensity& orientation_grid) {
+  if (orientation_grid.kind != GridKind::orientation || orientation_grid.axes.size() != 1)
+    throw InvalidInput("grid", "needs an orientation grid");
+  if (coefficients.size() % 2 == 0) throw InvalidInput("coefficients", "needs n = -N..N");
+  const int band = static_cast<int>(coefficients.size() / 2);
+  GridDensity out = orientation_grid;
+  out.allocate();
+  for (std::size_t l = 0; l < out.axes[0].count; ++l) {
+    const double theta = out.axes[0].value(l);
+    double sum = 0.0;
+    for (int n = -band; n <= band; ++n)
+      sum += (coefficients[static_cast<std::size_t>(n + band)] * std::polar(1.0, -n * theta)).real();
+    out.values[l] = sum / (2 * pi);
+  }
+  out.method = "fourier";
+  out.sampling = "point values";
+  return out;
+}
+
+GridDensity full_density(const SE2SpectrumPlan& plan, std::span<const Eigen::MatrixXcd> spectrum,
+                         const GridDensity& xytheta_grid) {
+  if (xytheta_grid.kind != GridKind::cartesian_xytheta || xytheta_grid.axes.size() != 3)
+    throw InvalidInput("grid", "needs a cartesian_xytheta grid");
+  if (spectrum.size() != plan.node_count())
+    throw InvalidInput("spectrum", "needs one matrix per node of the plan");
+  const int band = plan.band_limit(), d = plan.dimension();
+  for (const auto& m : spectrum)
+    if (m.rows() != d || m.cols() != d) throw InvalidInput("spectrum", "matrix size does not match the plan");
+
+  // Columns (m, n) with Bessel order m - n: G_mn(r) = int f^_mn(p) i^(m-n) J_{m-n}(p r) p dp.
+  Eigen::MatrixXcd coefficients(static_cast<Eigen::Index>(spectrum.size()), d * d);
+  std::vector<int> orders(static_cast<std::size_t>(d * d));
+  for (int m = -band; m <= band; ++m)
+    for (int n = -band; n <= band; ++n) {
+      const int c = (m + band) * d + (n + band);
+      orders[static_cast<std::size_t>(c)] = m - n;
+      for (std::size_t k = 0; k < spectrum.size(); ++k)
+        coefficients(static_cast<Eigen::Index>(k), c) = i_power(m - n) * spectrum[k](m + band, n + band);
+    }
+  GridDensity out = xytheta_grid;
+  out.allocate();
+  const Axis &x_axis = out.axes[0], &y_axis = out.axes[1], &t_axis = out.axes[2];
+  double r_max = 0.0;
+  for (double x : {x_axis.value(0), x_axis.value(x_axis.count - 1)})
+    for (double y : {y_axis.value(0), y_axis.value(y_axis.count - 1)}) r_max = std::max(r_max, std::hypot(x, y));
+  const SE2RadialTable table(plan.quadrature(), coefficients, orders, std::max(r_max, 1e-12));
+
+  // rho = (1/4pi^2) Re sum_m e^{-i m theta} H_m,  H_m = sum_n e^{-i (n-m) phi} G_mn(r).
+  Eigen::MatrixXcd theta_phase(static_cast<Eigen::Index>(t_axis.count), d);
+  for (std::size_t l = 0; l < t_axis.count; ++l)
+    for (int m = -band; m <= band; ++m)
+      theta_phase(static_cast<Eigen::Index>(l), m + band) = std::polar(1.0, -m * t_axis.value(l));
+  std::vector<cd> g(static_cast<std::size_t>(d * d)), phi_phase(static_cast<std::size_t>(2 * d - 1));
+  Eigen::VectorXcd h(d);
+  for (std::size_t i = 0; i < x_axis.count; ++i)
+    for (std::size_t j = 0; j < y_axis.count; ++j) {
+      const double x = x_axis.value(i), y = y_axis.value(j);
+      table.evaluate(std::hypot(x, y), g.data());
+      const double phi = std::atan2(y, x);
+      for (int k = -(d - 1); k <= d - 1; ++k) phi_phase[static_cast<std::size_t>(k + d - 1)] = std::polar(1.0, -k * phi);
+      for (int m = -band; m <= band; ++m) {
+        cd sum = 0.0;
+        for (int n = -band; n <= band; ++n)
+          sum += phi_phase[static_cast<std::size_t>(n - m + d - 1)] * g[static_cast<std::size_t>((m + band) * d + n + band)];
+        h(m + band) = sum;
+      }
+      const Eigen::VectorXcd per_theta = theta_phase * h;
+      double* cell = out.values.data() + (i * y_axis.count + j) * t_axis.count;
+      for (std::size_t l = 0; l < t_axis.count; ++l)
+        cell[l] = per_theta(static_cast<Eigen::Index>(l)).real() / (4 * pi * pi);
+    }
+  out.method = "fourier";
+  out.sampling = "point values";
+  return out;
+}
+
+}  // namespace kinerr

@@ -39,40 +39,58 @@ class SE2PolarSynthesis {
   Eigen::MatrixXd angular_;              // (2M+1) x phi_count: [1; 2 cos n phi; 2 sin n phi]/2pi
 };
 
-/// The position density as a function of (x, y): the radial coefficient functions
-/// a_n(r) = i^(-n) int f^_0n(p) J_{-n}(p r) p dp, n = 0..M, tabulated on a uniform r grid fine
-/// enough for the band limit in p and interpolated by a local Lagrange polynomial.
-/// Interpolation error: with step h and order q, about (h pmax)^q / q! relative to the largest
-/// coefficient; the default h = kRadialStepPerPmax / pmax, q = kRadialInterpolationOrder keeps it
-/// below 1e-10, far under the method's own truncation error.
+/// Complex radial functions a_c(r) = sum_k mu_k C(k, c) J_{o_c}(p_k r), one per column c of a
+/// (nodes x columns) coefficient matrix C with Bessel order o_c, tabulated on a uniform r grid and
+/// interpolated by a local Lagrange polynomial of kInterpolationOrder points. Each a_c is
+/// band-limited in r by pmax (J_o(p r) oscillates with frequency p in r), so with step
+/// h = kStepTimesPmax / pmax the interpolation error is about
+/// max_t |prod_i (t - i)| (h pmax)^q / q! ~ 5e-11 relative to sum_k |mu_k C(k, c)|.
+/// The table extends to negative r through the parity J_o(-x) = (-1)^o J_o(x), so r = 0 needs no
+/// special stencil.
+class SE2RadialTable {
+ public:
+  static constexpr double kStepTimesPmax = 0.5;
+  static constexpr int kInterpolationOrder = 16;
+
+  /// @throws InvalidInput if r_max is not finite and > 0 or shapes do not match.
+  SE2RadialTable(const RadialQuadrature& quadrature, const Eigen::MatrixXcd& coefficients,
+                 std::vector<int> orders, double r_max);
+  std::size_t columns() const { return orders_.size(); }
+  double r_max() const { return r_max_; }
+  /// a_c(r) for all c into out[0..columns), r in [0, r_max] by interpolation, beyond by direct().
+  void evaluate(double r, std::complex<double>* out) const;
+  /// a_c(r) by the p-sum itself (reference path, no interpolation).
+  void direct(double r, std::complex<double>* out) const;
+
+ private:
+  std::vector<double> nodes_, weights_;
+  Eigen::MatrixXcd coefficients_;
+  std::vector<int> orders_;
+  int max_order_ = 0;
+  double r_max_ = 0.0, step_ = 0.0;
+  std::size_t margin_ = 0, count_ = 0;
+  std::vector<std::complex<double>> table_;  // [j * columns + c] at r_j = (j - margin) step
+};
+
+/// The position density p(x, y) (w.r.t. dx dy, in the chain's base frame) as a function, from the
+/// radial coefficient functions a_n(r) = i^(-n) int f^_0n(p) J_{-n}(p r) p dp, n = 0..M:
+///   p(r, phi) = (1/2pi) [Re a_0(r) + 2 sum_{n>=1} Re(a_n(r) e^{-i n phi})].
 class SE2PositionDensity {
  public:
-  static constexpr double kRadialStepPerPmax = 0.5;
-  static constexpr int kRadialInterpolationOrder = 12;
-
-  /// Tabulates a_n on [0, r_max] (plus the stencil margin).
   /// @throws InvalidInput if r_max is not finite and > 0 or the row does not match the plan.
   SE2PositionDensity(const SE2SpectrumPlan& plan, const Eigen::MatrixXcd& position_row,
                      double r_max);
-  /// Density w.r.t. dx dy at (x, y) relative to the chain's base frame, by interpolation.
-  /// Points beyond r_max return the direct sum (slow but exact).
+  /// Density at (x, y), by interpolation of the radial table.
   double operator()(double x, double y) const;
-  /// The same density without interpolation: the p-sum evaluated at this r (reference path).
+  /// The same without interpolation (reference path; slow).
   double direct(double x, double y) const;
-  /// Point values on a cartesian_xy grid (parallel over rows).
+  /// Point values on a cartesian_xy grid.
   GridDensity on_grid(const GridDensity& cartesian_grid) const;
-  double r_max() const { return r_max_; }
 
  private:
-  std::complex<double> coefficient_direct(int n, double r) const;
   double synthesize(const std::complex<double>* a, double phi) const;
   int band_limit_;
-  double r_max_ = 0.0;
-  double step_ = 0.0;
-  std::size_t table_count_ = 0;
-  std::vector<std::complex<double>> table_;  // [j * (M+1) + n], r_j = (j - margin) * step
-  std::vector<double> nodes_, weights_;
-  Eigen::MatrixXcd row_;
+  SE2RadialTable table_;
 };
 
 /// p(theta) on an orientation grid from coefficients E[e^{i n theta}], n = -N..N.

@@ -1,0 +1,31 @@
+# The paper's Figure 3 (Wang & Chirikjian, section 4): three unit links, every joint at
+# theta0 = 30 deg with wrapped-normal backlash in the paper's eq. 9 convention, sigma^2 = 0.3.
+# Fourier method at the paper's resolution (|m|, |n| <= 10, p_k = 0.2 k for k = 1..300, i.e.
+# p in (0, 60]), against the brute-force enumeration (60 quantile samples per joint, 60^3 poses)
+# and a seeded Monte Carlo run.
+#
+#   kinerr run examples/paper-figure3.yaml --out out/figure3
+name: paper-figure3
+units:
+  length: m
+  angle: deg
+chain:
+  links:
+    - {length: 1.0, nominal_angle: 30, joint_error: {family: wrapped_normal_paper_eq9, sigma2: 0.3}}
+    - {length: 1.0, nominal_angle: 30, joint_error: {family: wrapped_normal_paper_eq9, sigma2: 0.3}}
+    - {length: 1.0, nominal_angle: 30, joint_error: {family: wrapped_normal_paper_eq9, sigma2: 0.3}}
+fourier:
+  band_limit: 10
+  p_grid: {rule: paper_uniform, step: 0.2, count: 300}
+methods:
+  fourier: true
+  brute_force: {samples_per_joint: 60}
+  monte_carlo: {samples: 10000000, seed: 1}
+grids:
+  cartesian: {x: [-3.2, 3.2], y: [-3.2, 3.2], count: 160}
+  polar: {r_max: 3.2, r_count: 200, phi_count: 360}
+  orientation: {count: 180}
+outputs:
+  npy: true
+  png: true
+  report: true

@@ -1,0 +1,66 @@
+#pragma once
+// `kinerr run` configuration files (YAML): an arm, its error models, the methods and their
+// resolution, the grids and the outputs. The schema is documented in docs/config.md; every key
+// is checked, unknown keys are errors, and each error names the file, the field and the problem.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "kinerr/se2_chain.hpp"
+#include "kinerr/se2_sampling.hpp"
+#include "kinerr/se2_spectrum.hpp"
+
+namespace kinerr {
+
+struct CartesianGridSpec {
+  double x_min = -1, x_max = 1, y_min = -1, y_max = 1;
+  std::size_t x_count = 100, y_count = 100;
+};
+struct PolarGridSpec {
+  double r_max = 1;
+  std::size_t r_count = 200, phi_count = 360;
+};
+struct OrientationGridSpec {
+  std::size_t count = 180;
+};
+struct FullGridSpec {
+  CartesianGridSpec plane;
+  std::size_t theta_count = 36;
+};
+
+struct FourierSpec {
+  int band_limit = 10;
+  RadialQuadrature quadrature = RadialQuadrature::paper_uniform(0.2, 300);
+};
+
+struct OutputSpec {
+  bool npy = true;     ///< densities as .npy + .json sidecars
+  bool png = true;     ///< pictures
+  bool report = true;  ///< report.json with the comparison table and timings
+};
+
+struct RunConfig {
+  std::string name = "run";
+  std::string source;  ///< file name used in messages
+  SE2Chain chain;
+  std::string angle_unit = "deg";
+  bool fourier = true;
+  FourierSpec fourier_spec;
+  std::optional<BruteForceOptions> brute_force;
+  std::optional<MonteCarloOptions> monte_carlo;
+  std::optional<CartesianGridSpec> cartesian;
+  std::optional<PolarGridSpec> polar;
+  std::optional<OrientationGridSpec> orientation;
+  std::optional<FullGridSpec> full;
+  OutputSpec outputs;
+};
+
+/// Parses YAML text; `source` names it in messages.
+/// @throws ConfigError ("SOURCE: FIELD: problem") for malformed YAML, unknown keys, wrong types,
+///         missing required keys and values that break a rule.
+RunConfig parse_run_config(const std::string& yaml_text, const std::string& source);
+/// Reads and parses a file. @throws ConfigError (also if the file cannot be read).
+RunConfig load_run_config(const std::filesystem::path& path);
+
+}  // namespace kinerr

@@ -1,0 +1,318 @@
+#include "kinerr/config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <initializer_list>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+#include "kinerr/errors.hpp"
+
+namespace kinerr {
+
+namespace {
+
+/// A YAML node together with its dotted path, so that every error names the field.
+class Field {
+ public:
+  Field(YAML::Node node, std::string path, const std::string* source)
+      : node_(std::move(node)), path_(std::move(path)), source_(source) {}
+
+  [[noreturn]] void fail(const std::string& problem) const {
+    std::string where = path_;
+    if (node_.IsDefined() && node_.Mark().line >= 0)
+      where += " (line " + std::to_string(node_.Mark().line + 1) + ")";
+    throw ConfigError(*source_, where, problem);
+  }
+  bool present() const { return node_.IsDefined() && !node_.IsNull(); }
+  const std::string& path() const { return path_; }
+
+  Field child(const std::string& key) const {
+    return {present() && node_.IsMap() ? node_[key] : YAML::Node(YAML::NodeType::Undefined),
+            path_.empty() ? key : path_ + "." + key, source_};
+  }
+  Field required(const std::string& key) const {
+    Field f = child(key);
+    if (!f.present()) {
+      Field here = *this;
+      here.fail("missing required key '" + key + "'");
+    }
+    return f;
+  }
+  /// Requires a mapping whose keys are all in `allowed`.
+  void expect_map(std::initializer_list<const char*> allowed) const {
+    if (!node_.IsMap()) fail("must be a mapping (key: value)");
+    std::set<std::string> ok(allowed.begin(), allowed.end());
+    for (const auto& item : node_) {
+      const auto key = item.first.as<std::string>();
+      if (!ok.count(key)) {
+        std::string list;
+        for (const auto& a : ok) list += (list.empty() ? "" : ", ") + a;
+        Field(item.first, path_.empty() ? key : path_ + "." + key, source_)
+            .fail("unknown key (allowed: " + list + ")");
+      }
+    }
+  }
+  std::vector<Field> items() const {
+    if (!node_.IsSequence()) fail("must be a list");
+    std::vector<Field> out;
+    for (std::size_t i = 0; i < node_.size(); ++i)
+      out.emplace_back(node_[i], path_ + "[" + std::to_string(i) + "]", source_);
+    return out;
+  }
+
+  double number() const {
+    if (!node_.IsScalar()) fail("must be a number");
+    const auto text = node_.Scalar();
+    std::istringstream in(text);
+    in.imbue(std::locale::classic());
+    double value = 0.0;
+    if (text == ".nan" || text == ".NaN" || text == "nan" || text == "NaN") fail("must be a finite number, got NaN");
+    if (!(in >> value) || !(in >> std::ws).eof()) fail("must be a number, got '" + text + "'");
+    if (!std::isfinite(value)) fail("must be a finite number, got '" + text + "'");
+    return value;
+  }
+  double number_or(double fallback) const { return present() ? number() : fallback; }
+  double positive() const {
+    const double v = number();
+    if (!(v > 0.0)) fail("must be > 0, got " + node_.Scalar());
+    return v;
+  }
+  double non_negative() const {
+    const double v = number();
+    if (v < 0.0) fail("must be >= 0, got " + node_.Scalar());
+    return v;
+  }
+  long long integer(long long lo, long long hi) const {
+    const double v = number();
+    if (v != std::floor(v)) fail("must be an integer, got " + node_.Scalar());
+    if (v < static_cast<double>(lo) || v > static_cast<double>(hi))
+      fail("must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + node_.Scalar());
+    return static_cast<long long>(v);
+  }
+  std::string text() const {
+    if (!node_.IsScalar()) fail("must be a string");
+    return node_.Scalar();
+  }
+  std::string choice(std::initializer_list<const char*> options) const {
+    const std::string value = text();
+    std::string list;
+    for (const char* o : options) {
+      if (value == o) return value;
+      list += (list.empty() ? "" : ", ") + std::string(o);
+    }
+    fail("unknown value '" + value + "' (expected one of: " + list + ")");
+  }
+  bool boolean() const {
+    if (!node_.IsScalar()) fail("must be true or false");
+    const auto& s = node_.Scalar();
+    if (s == "true" || s == "True" || s == "yes") return true;
+    if (s == "false" || s == "False" || s == "no") return false;
+    fail("must be true or false, got '" + s + "'");
+  }
+  /// [lo, hi] with lo < hi.
+  std::pair<double, double> interval() const {
+    auto parts = items();
+    if (parts.size() != 2) fail("must be a list [lo, hi]");
+    const double lo = parts[0].number(), hi = parts[1].number();
+    if (!(lo < hi)) fail("needs lo < hi");
+    return {lo, hi};
+  }
+
+ private:
+  YAML::Node node_;
+  std::string path_;
+  const std::string* source_;
+};
+
+struct Units {
+  double angle_to_rad = std::numbers::pi / 180.0;
+  std::string length = "m", angle = "deg";
+};
+
+AngleErrorModelPtr parse_joint_error(const Field& f, const Units& units) {
+  if (!f.present()) return nullptr;
+  const std::string family = f.required("family").choice({"exact", "wrapped_normal", "wrapped_normal_paper_eq9"});
+  if (family == "exact") {
+    f.expect_map({"family"});
+    return nullptr;
+  }
+  if (family == "wrapped_normal") {
+    f.expect_map({"family", "stddev"});
+    const double stddev = f.required("stddev").positive() * units.angle_to_rad;
+    return std::make_shared<WrappedNormal>(WrappedNormal::standard(stddev));
+  }
+  f.expect_map({"family", "sigma2"});
+  // The paper's parameter is in rad^2 whatever the angle unit of the file.
+  return std::make_shared<WrappedNormal>(WrappedNormal::paper_eq9(f.required("sigma2").positive()));
+}
+
+SE2 parse_pose(const Field& f, const Units& units) {
+  if (!f.present()) return SE2::identity();
+  f.expect_map({"x", "y", "theta"});
+  return {f.child("x").number_or(0.0), f.child("y").number_or(0.0),
+          f.child("theta").number_or(0.0) * units.angle_to_rad};
+}
+
+SE2Link parse_link(const Field& f, const Units& units) {
+  f.expect_map({"length", "nominal_angle", "joint_error"});
+  SE2Link link;
+  link.length = f.required("length").non_negative();
+  link.nominal_angle = f.child("nominal_angle").number_or(0.0) * units.angle_to_rad;
+  link.joint_error = parse_joint_error(f.child("joint_error"), units);
+  return link;
+}
+
+SE2Chain parse_chain(const Field& f, const Units& units) {
+  f.expect_map({"base", "tool", "links", "repeat"});
+  SE2Chain chain;
+  chain.length_unit = units.length;
+  chain.base = parse_pose(f.child("base"), units);
+  chain.tool = parse_pose(f.child("tool"), units);
+  const auto links = f.required("links").items();
+  if (links.empty()) f.required("links").fail("needs at least one link");
+  std::vector<SE2Link> pattern;
+  for (const auto& l : links) pattern.push_back(parse_link(l, units));
+  const long long repeat = f.child("repeat").present() ? f.child("repeat").integer(1, 100000) : 1;
+  for (long long r = 0; r < repeat; ++r) chain.links.insert(chain.links.end(), pattern.begin(), pattern.end());
+  return chain;
+}
+
+RadialQuadrature parse_p_grid(const Field& f) {
+  const std::string rule = f.required("rule").choice({"paper_uniform", "trapezoid", "gauss_legendre"});
+  if (rule == "gauss_legendre") {
+    f.expect_map({"rule", "p_max", "panels", "order"});
+    return RadialQuadrature::gauss_legendre(f.required("p_max").positive(),
+                                            static_cast<int>(f.required("panels").integer(1, 1000000)),
+                                            static_cast<int>(f.child("order").present() ? f.child("order").integer(1, 200) : 10));
+  }
+  f.expect_map({"rule", "step", "count"});
+  const double step = f.required("step").positive();
+  const int count = static_cast<int>(f.required("count").integer(1, 10000000));
+  return rule == "paper_uniform" ? RadialQuadrature::paper_uniform(step, count)
+                                 : RadialQuadrature::trapezoid(step, count);
+}
+
+/// The plane part of a grid; the caller has checked the keys.
+CartesianGridSpec parse_plane(const Field& f) {
+  CartesianGridSpec g;
+  std::tie(g.x_min, g.x_max) = f.required("x").interval();
+  std::tie(g.y_min, g.y_max) = f.required("y").interval();
+  const bool per_axis = f.child("x_count").present() || f.child("y_count").present();
+  if (per_axis) {
+    g.x_count = static_cast<std::size_t>(f.required("x_count").integer(1, 100000));
+    g.y_count = static_cast<std::size_t>(f.required("y_count").integer(1, 100000));
+  } else {
+    g.x_count = g.y_count = static_cast<std::size_t>(f.required("count").integer(1, 100000));
+  }
+  return g;
+}
+
+}  // namespace
+
+RunConfig parse_run_config(const std::string& yaml_text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(source, "", "malformed YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  RunConfig config;
+  config.source = source;
+  const Field top(root, "", &config.source);
+  if (!top.present()) throw ConfigError(source, "", "the file is empty");
+  top.expect_map({"name", "units", "chain", "fourier", "methods", "grids", "outputs"});
+  if (top.child("name").present()) config.name = top.child("name").text();
+
+  Units units;
+  if (const Field u = top.child("units"); u.present()) {
+    u.expect_map({"length", "angle"});
+    if (u.child("length").present()) units.length = u.child("length").choice({"m", "mm", "cm", "um", "in", "ft", "unit"});
+    if (u.child("angle").present()) units.angle = u.child("angle").choice({"deg", "rad"});
+    units.angle_to_rad = units.angle == "deg" ? std::numbers::pi / 180.0 : 1.0;
+  }
+  config.angle_unit = units.angle;
+  config.chain = parse_chain(top.required("chain"), units);
+
+  if (const Field f = top.child("fourier"); f.present()) {
+    f.expect_map({"band_limit", "p_grid"});
+    if (f.child("band_limit").present())
+      config.fourier_spec.band_limit = static_cast<int>(f.child("band_limit").integer(0, kMaxBandLimit));
+    if (f.child("p_grid").present()) {
+      try {
+        config.fourier_spec.quadrature = parse_p_grid(f.child("p_grid"));
+      } catch (const InvalidInput& e) {
+        f.child("p_grid").fail(e.what());
+      }
+    }
+  }
+
+  if (const Field m = top.child("methods"); m.present()) {
+    m.expect_map({"fourier", "brute_force", "monte_carlo"});
+    if (m.child("fourier").present()) config.fourier = m.child("fourier").boolean();
+    if (const Field b = m.child("brute_force"); b.present()) {
+      b.expect_map({"samples_per_joint"});
+      BruteForceOptions options;
+      options.samples_per_factor = static_cast<int>(b.required("samples_per_joint").integer(1, 100000));
+      config.brute_force = options;
+    }
+    if (const Field mc = m.child("monte_carlo"); mc.present()) {
+      mc.expect_map({"samples", "seed"});
+      MonteCarloOptions options;
+      options.samples = static_cast<std::uint64_t>(mc.required("samples").integer(1, 1LL << 40));
+      options.seed = static_cast<std::uint64_t>(mc.child("seed").present() ? mc.child("seed").integer(0, 1LL << 53) : 1);
+      config.monte_carlo = options;
+    }
+  }
+  if (!config.fourier && !config.brute_force && !config.monte_carlo)
+    top.child("methods").fail("enables no method");
+
+  const Field grids = top.required("grids");
+  grids.expect_map({"cartesian", "polar", "orientation", "full"});
+  if (const Field c = grids.child("cartesian"); c.present()) {
+    c.expect_map({"x", "y", "count", "x_count", "y_count"});
+    config.cartesian = parse_plane(c);
+  }
+  if (const Field p = grids.child("polar"); p.present()) {
+    p.expect_map({"r_max", "r_count", "phi_count"});
+    PolarGridSpec spec;
+    spec.r_max = p.required("r_max").positive();
+    spec.r_count = static_cast<std::size_t>(p.required("r_count").integer(1, 100000));
+    spec.phi_count = static_cast<std::size_t>(p.required("phi_count").integer(1, 100000));
+    config.polar = spec;
+  }
+  if (const Field o = grids.child("orientation"); o.present()) {
+    o.expect_map({"count"});
+    config.orientation = OrientationGridSpec{static_cast<std::size_t>(o.required("count").integer(1, 1000000))};
+  }
+  if (const Field g = grids.child("full"); g.present()) {
+    g.expect_map({"x", "y", "count", "x_count", "y_count", "theta_count"});
+    FullGridSpec spec;
+    spec.plane = parse_plane(g);
+    spec.theta_count = static_cast<std::size_t>(g.required("theta_count").integer(1, 100000));
+    config.full = spec;
+  }
+  if (!config.cartesian && !config.polar && !config.orientation && !config.full)
+    grids.fail("names no grid (cartesian, polar, orientation, full)");
+
+  if (const Field o = top.child("outputs"); o.present()) {
+    o.expect_map({"npy", "png", "report"});
+    if (o.child("npy").present()) config.outputs.npy = o.child("npy").boolean();
+    if (o.child("png").present()) config.outputs.png = o.child("png").boolean();
+    if (o.child("report").present()) config.outputs.report = o.child("report").boolean();
+  }
+  return config;
+}
+
+RunConfig load_run_config(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path.string(), "", "cannot read the file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_run_config(text.str(), path.string());
+}
+
+}  // namespace kinerr

@@ -1,0 +1,238 @@
+#include "kinerr/run.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <numbers>
+#include <sstream>
+
+#include "kinerr/errors.hpp"
+#include "kinerr/io.hpp"
+#include "kinerr/plot.hpp"
+#include "kinerr/se2_sampling.hpp"
+#include "kinerr/se2_spectrum.hpp"
+#include "kinerr/se2_synthesis.hpp"
+
+namespace kinerr {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+GridDensity cartesian_from_spec(const CartesianGridSpec& spec, const std::string& unit) {
+  GridDensity d;
+  d.kind = GridKind::cartesian_xy;
+  const double dx = (spec.x_max - spec.x_min) / static_cast<double>(spec.x_count);
+  const double dy = (spec.y_max - spec.y_min) / static_cast<double>(spec.y_count);
+  d.axes = {{"x", unit, spec.x_min + 0.5 * dx, dx, spec.x_count},
+            {"y", unit, spec.y_min + 0.5 * dy, dy, spec.y_count}};
+  d.allocate();
+  return d;
+}
+
+double max_corner_radius(const GridDensity& grid) {
+  double r = 0.0;
+  const Axis &x = grid.axes[0], &y = grid.axes[1];
+  for (double u : {x.value(0), x.value(x.count - 1)})
+    for (double v : {y.value(0), y.value(y.count - 1)}) r = std::max(r, std::hypot(u, v));
+  return std::max(r, 1e-9);
+}
+
+const char* method_title(const std::string& method) {
+  if (method == "fourier") return "Fourier (SE(2) convolution)";
+  if (method == "brute_force") return "Brute force";
+  if (method == "monte_carlo") return "Monte Carlo";
+  if (method == "exact") return "Exact";
+  return "?";
+}
+
+}  // namespace
+
+std::map<std::string, GridDensity> make_grids(const RunConfig& config) {
+  const std::string& unit = config.chain.length_unit;
+  std::map<std::string, GridDensity> grids;
+  if (config.cartesian) grids["cartesian"] = cartesian_from_spec(*config.cartesian, unit);
+  if (config.polar) {
+    const auto& p = *config.polar;
+    const double dr = p.r_max / static_cast<double>(p.r_count);
+    grids["polar"] = make_polar_grid(0.5 * dr, dr, p.r_count, p.phi_count, unit);
+  }
+  if (config.orientation) grids["orientation"] = make_orientation_grid(config.orientation->count);
+  if (config.full) {
+    GridDensity plane = cartesian_from_spec(config.full->plane, unit);
+    GridDensity full;
+    full.kind = GridKind::cartesian_xytheta;
+    const double dt = 2 * std::numbers::pi / static_cast<double>(config.full->theta_count);
+    full.axes = {plane.axes[0], plane.axes[1],
+                 {"theta", "rad", -std::numbers::pi + 0.5 * dt, dt, config.full->theta_count}};
+    full.allocate();
+    grids["full"] = std::move(full);
+  }
+  return grids;
+}
+
+RunResult execute_run(const RunConfig& config) {
+  RunResult result;
+  result.config = config;
+  const auto factors = factorize(config.chain);
+  const auto grids = make_grids(config);
+  const nlohmann::json chain_json = config.chain.describe();
+
+  if (config.fourier) {
+    const auto start = Clock::now();
+    const SE2SpectrumPlan plan(config.fourier_spec.band_limit, config.fourier_spec.quadrature);
+    nlohmann::json parameters{{"band_limit", plan.band_limit()},
+                              {"p_grid", plan.quadrature().parameters},
+                              {"chain", chain_json}};
+    auto& out = result.densities["fourier"];
+    if (grids.count("polar") || grids.count("cartesian")) {
+      const Eigen::MatrixXcd row = plan.position_row(factors);
+      if (grids.count("polar")) out["polar"] = SE2PolarSynthesis(plan, grids.at("polar")).execute(row);
+      if (grids.count("cartesian")) {
+        const SE2PositionDensity density(plan, row, max_corner_radius(grids.at("cartesian")));
+        out["cartesian"] = density.on_grid(grids.at("cartesian"));
+        out["cartesian"].parameters["radial_interpolation"] = {
+            {"order", SE2RadialTable::kInterpolationOrder},
+            {"step_times_p_max", SE2RadialTable::kStepTimesPmax}};
+      }
+    }
+    if (grids.count("orientation"))
+      out["orientation"] = orientation_marginal(plan.orientation_coefficients(factors), grids.at("orientation"));
+    if (grids.count("full")) {
+      const auto spectrum = plan.full_spectrum(factors);
+      out["full"] = full_density(plan, spectrum, grids.at("full"));
+    }
+    for (auto& [name, density] : out) density.parameters.update(parameters);
+    result.seconds["fourier"] = seconds_since(start);
+  }
+
+  auto run_sampler = [&](const std::string& method, auto&& fill) {
+    const auto start = Clock::now();
+    std::vector<std::string> names;
+    std::vector<GridDensity> targets;
+    for (const auto& [name, grid] : grids) {
+      names.push_back(name);
+      targets.push_back(grid);
+    }
+    fill(std::span<GridDensity>(targets));
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      targets[i].parameters["chain"] = chain_json;
+      result.densities[method][names[i]] = std::move(targets[i]);
+    }
+    result.seconds[method] = seconds_since(start);
+  };
+  if (config.brute_force)
+    run_sampler("brute_force", [&](std::span<GridDensity> g) { brute_force(factors, g, *config.brute_force); });
+  if (config.monte_carlo)
+    run_sampler("monte_carlo", [&](std::span<GridDensity> g) { monte_carlo(factors, g, *config.monte_carlo); });
+  return result;
+}
+
+nlohmann::json compare_methods(const RunResult& result) {
+  nlohmann::json report = nlohmann::json::object();
+  std::map<std::string, std::map<std::string, const GridDensity*>> by_grid;
+  for (const auto& [method, grids] : result.densities)
+    for (const auto& [grid, density] : grids) by_grid[grid][method] = &density;
+  for (const auto& [grid, methods] : by_grid) {
+    nlohmann::json entry;
+    for (const auto& [method, density] : methods)
+      entry["methods"][method] = {{"total_mass", total_mass(*density)},
+                                  {"most_negative", most_negative(*density)}};
+    for (auto a = methods.begin(); a != methods.end(); ++a)
+      for (auto b = std::next(a); b != methods.end(); ++b)
+        entry["distances"].push_back({{"a", a->first},
+                                      {"b", b->first},
+                                      {"l1", l1_distance(*a->second, *b->second)},
+                                      {"linf", linf_distance(*a->second, *b->second)}});
+    report[grid] = entry;
+  }
+  return report;
+}
+
+std::string format_summary(const RunResult& result) {
+  const nlohmann::json cmp = compare_methods(result);
+  std::ostringstream out;
+  out << std::setprecision(4);
+  out << "run '" << result.config.name << "': " << result.config.chain.links.size() << " links\n";
+  for (const auto& [method, seconds] : result.seconds)
+    out << "  " << std::left << std::setw(12) << method << " time " << std::fixed << std::setprecision(1)
+        << seconds * 1e3 << " ms\n" << std::defaultfloat << std::setprecision(4);
+  for (const auto& [grid, entry] : cmp.items()) {
+    out << "  grid " << grid << ":\n";
+    for (const auto& [method, stats] : entry["methods"].items())
+      out << "    " << std::left << std::setw(12) << method << " mass " << stats["total_mass"].get<double>()
+          << "  most negative " << stats["most_negative"].get<double>() << "\n";
+    if (entry.contains("distances"))
+      for (const auto& d : entry["distances"])
+        out << "    L1(" << d["a"].get<std::string>() << ", " << d["b"].get<std::string>()
+            << ") = " << d["l1"].get<double>() << "\n";
+  }
+  return out.str();
+}
+
+void write_run_outputs(const RunResult& result, const std::filesystem::path& directory) {
+  const RunConfig& config = result.config;
+  std::error_code ec;
+  std::filesystem::create_directories(directory, ec);
+  if (ec) throw OutputError(directory.string() + ": cannot create the directory: " + ec.message());
+  const std::string stem = config.name;
+  if (config.outputs.npy)
+    for (const auto& [method, grids] : result.densities)
+      for (const auto& [grid, density] : grids)
+        write_density(directory / (stem + "-" + method + "-" + grid), density,
+                      {{"run", config.name}, {"grid_name", grid}});
+  if (config.outputs.png) {
+    DensityFigure figure;
+    figure.title = config.name + ": end-effector position density";
+    figure.length_unit = config.chain.length_unit;
+    figure.colorbar_label = "p(x, y) [1/" + config.chain.length_unit + "^2]";
+    const SE2 base = config.chain.base;
+    figure.circles.push_back({base.x(), base.y(), config.chain.reach(), "workspace r = " + std::to_string(config.chain.reach()).substr(0, 5)});
+    for (const std::string method : {"fourier", "brute_force", "monte_carlo"}) {
+      auto it = result.densities.find(method);
+      if (it == result.densities.end()) continue;
+      auto grid = it->second.find(config.cartesian ? "cartesian" : "polar");
+      if (grid != it->second.end()) figure.panels.push_back({&grid->second, method_title(method)});
+    }
+    if (!figure.panels.empty()) write_density_figure(directory / (stem + "-position.png"), figure);
+    std::vector<OrientationCurve> curves;
+    for (const auto& [method, grids] : result.densities)
+      if (auto g = grids.find("orientation"); g != grids.end()) curves.push_back({&g->second, method_title(method)});
+    if (!curves.empty())
+      write_orientation_figure(directory / (stem + "-orientation.png"), config.name + ": orientation density", curves);
+  }
+  if (config.outputs.report) {
+    nlohmann::json report{{"run", config.name},
+                          {"chain", config.chain.describe()},
+                          {"seconds", result.seconds},
+                          {"comparison", compare_methods(result)}};
+    write_file_atomically(directory / (stem + "-report.json"), report.dump(2) + "\n");
+  }
+}
+
+RunConfig paper_run_config(double sigma2) {
+  RunConfig config;
+  std::ostringstream name;
+  name << "paper-sigma2-" << sigma2;
+  config.name = name.str();
+  config.source = "built-in paper configuration";
+  config.chain = paper_chain(sigma2, 3);
+  config.fourier_spec.band_limit = 10;
+  config.fourier_spec.quadrature = RadialQuadrature::paper_uniform(0.2, 300);
+  config.brute_force = BruteForceOptions{};
+  config.brute_force->samples_per_factor = 60;
+  MonteCarloOptions mc;
+  mc.samples = 10'000'000;
+  mc.seed = 1;
+  config.monte_carlo = mc;
+  config.cartesian = CartesianGridSpec{-3.2, 3.2, -3.2, 3.2, 160, 160};
+  config.polar = PolarGridSpec{3.2, 200, 360};
+  config.orientation = OrientationGridSpec{180};
+  return config;
+}
+
+}  // namespace kinerr
