@@ -14,16 +14,6 @@ using cd = std::complex<double>;
 
 bool is_identity(const SE2& g) { return g.x() == 0.0 && g.y() == 0.0 && g.theta() == 0.0; }
 
-/// (-i)^k for any integer k.
-cd minus_i_power(int k) {
-  switch (((k % 4) + 4) % 4) {
-    case 0: return {1.0, 0.0};
-    case 1: return {0.0, -1.0};
-    case 2: return {-1.0, 0.0};
-    default: return {0.0, 1.0};
-  }
-}
-
 /// R(theta0 + e), e ~ model. F(p) = diag(exp(i n theta0) c_n), independent of p.
 class JointRotation final : public SE2Factor {
  public:
@@ -50,9 +40,9 @@ class JointRotation final : public SE2Factor {
     out.setZero(plan.dimension(), plan.dimension());
     for (int n = -m; n <= m; ++n) out(n + m, n + m) = orientation_coefficient(n);
   }
-  void apply_right(const SE2SpectrumPlan& plan, std::size_t, Eigen::RowVectorXcd& v) const override {
+  void apply_right(const SE2SpectrumPlan& plan, Eigen::MatrixXcd& rows) const override {
     const int m = plan.band_limit();
-    for (int n = -m; n <= m; ++n) v(n + m) *= orientation_coefficient(n);
+    for (int n = -m; n <= m; ++n) rows.col(n + m) *= orientation_coefficient(n);
   }
   cd orientation_coefficient(int n) const override {
     const cd shift = std::polar(1.0, n * nominal_angle_);
@@ -76,41 +66,58 @@ class FixedTransform final : public SE2Factor {
   std::vector<WeightedPose> enumerate(int) const override { return {{h_, 1.0}}; }
 
   void fourier_matrix(const SE2SpectrumPlan& plan, std::size_t k, Eigen::MatrixXcd& out) const override {
+    // entry(m, n) = beta_m J_{m-n}(p r) alpha^{-n}; see apply_right().
     const int band = plan.band_limit();
     const BesselTable& bessel = plan.translation_bessel(r_);
+    const cd alpha = cd(0.0, -1.0) * std::polar(1.0, -phi_);
     out.resize(plan.dimension(), plan.dimension());
+    for (int n = -band; n <= band; ++n) {
+      const cd column_scale = std::pow(alpha, -n);
+      for (int m = -band; m <= band; ++m)
+        out(m + band, n + band) = bessel.signed_order(k, m - n) * column_scale;
+    }
     for (int m = -band; m <= band; ++m)
-      for (int n = -band; n <= band; ++n)
-        out(m + band, n + band) = entry(bessel, k, m, n);
+      out.row(m + band) *= std::pow(alpha, m) * std::polar(1.0, m * h_.theta());
   }
 
-  void apply_right(const SE2SpectrumPlan& plan, std::size_t k, Eigen::RowVectorXcd& v) const override {
+  void apply_right(const SE2SpectrumPlan& plan, Eigen::MatrixXcd& rows) const override {
+    // entry(m, n) = (-i)^(m-n) e^{-i (m-n) phi} e^{i m theta} J_{m-n}(p r)
+    //             = beta_m J_{m-n}(p r) alpha^{-n},  alpha = -i e^{-i phi},  beta_m = alpha^m e^{i m theta},
+    // so v F = ((v .* beta) J_toeplitz) .* alpha^{-n}: a real Toeplitz product per node between
+    // two diagonal scalings, done column by column over all nodes at once.
     const int band = plan.band_limit();
-    const BesselTable& bessel = plan.translation_bessel(r_);
-    // Toeplitz part t_{m-n} = (-i)^(m-n) J_{m-n}(p r) e^{-i (m-n) phi}, then the column phase
-    // e^{i n theta}: entry = t_{m-n} e^{i m theta} e^{i (n-m) phi} ... folded as below.
-    const int d = plan.dimension();
-    std::vector<cd> toeplitz(static_cast<std::size_t>(2 * d - 1));
-    for (int j = -(d - 1); j <= d - 1; ++j)
-      toeplitz[static_cast<std::size_t>(j + d - 1)] =
-          minus_i_power(j) * bessel.signed_order(k, j) * std::polar(1.0, -j * phi_);
-    // (v F)_n = sum_m v_m e^{i m theta} t_{m-n}
-    Eigen::RowVectorXcd phased(d);
-    for (int m = -band; m <= band; ++m) phased(m + band) = v(m + band) * std::polar(1.0, m * h_.theta());
+    const Eigen::MatrixXd& bessel = plan.translation_bessel_signed(r_);  // column j + 2M: J_j
+    const auto nodes = rows.rows();
+    const cd alpha = cd(0.0, -1.0) * std::polar(1.0, -phi_);
+    Eigen::MatrixXd re(nodes, rows.cols()), im(nodes, rows.cols());
+    std::vector<bool> nonzero(static_cast<std::size_t>(rows.cols()));
+    for (int m = -band; m <= band; ++m) {
+      const cd beta = std::pow(alpha, m) * std::polar(1.0, m * h_.theta());
+      const auto c = m + band;
+      nonzero[static_cast<std::size_t>(c)] = !rows.col(c).isZero(0.0);
+      if (!nonzero[static_cast<std::size_t>(c)]) continue;
+      const Eigen::VectorXcd scaled = rows.col(c) * beta;
+      re.col(c) = scaled.real();
+      im.col(c) = scaled.imag();
+    }
+    Eigen::VectorXd sum_re(nodes), sum_im(nodes);
     for (int n = -band; n <= band; ++n) {
-      cd sum = 0.0;
-      for (int m = -band; m <= band; ++m)
-        sum += phased(m + band) * toeplitz[static_cast<std::size_t>(m - n + d - 1)];
-      v(n + band) = sum;
+      sum_re.setZero();
+      sum_im.setZero();
+      for (int m = -band; m <= band; ++m) {
+        const auto c = m + band;
+        if (!nonzero[static_cast<std::size_t>(c)]) continue;
+        const auto j = bessel.col(m - n + 2 * band).array();
+        sum_re.array() += re.col(c).array() * j;
+        sum_im.array() += im.col(c).array() * j;
+      }
+      const cd scale = std::pow(alpha, -n);
+      rows.col(n + band) = (sum_re.cast<cd>() + cd(0.0, 1.0) * sum_im.cast<cd>()) * scale;
     }
   }
   cd orientation_coefficient(int n) const override { return std::polar(1.0, n * h_.theta()); }
 
  private:
-  cd entry(const BesselTable& bessel, std::size_t k, int m, int n) const {
-    return minus_i_power(m - n) * bessel.signed_order(k, m - n) *
-           std::polar(1.0, m * h_.theta() + (n - m) * phi_);
-  }
   SE2 h_;
   double r_, phi_;
 };

@@ -139,26 +139,35 @@ SE2SpectrumPlan::SE2SpectrumPlan(int band_limit, RadialQuadrature quadrature)
   quadrature_.validate();
 }
 
-const BesselTable& SE2SpectrumPlan::translation_bessel(double r) const {
+const SE2SpectrumPlan::TranslationTables& SE2SpectrumPlan::translation_tables(double r) const {
   auto it = translation_cache_.find(r);
   if (it != translation_cache_.end()) return *it->second;
   std::vector<double> arguments(quadrature_.nodes);
   for (double& x : arguments) x *= r;
-  auto table = std::make_unique<BesselTable>(2 * band_limit_, arguments);
-  return *translation_cache_.emplace(r, std::move(table)).first->second;
+  auto tables = std::make_unique<TranslationTables>();
+  tables->by_node = BesselTable(2 * band_limit_, arguments);
+  const int width = 2 * band_limit_;
+  tables->signed_orders.resize(static_cast<Eigen::Index>(node_count()), 2 * width + 1);
+  for (std::size_t k = 0; k < node_count(); ++k)
+    for (int j = -width; j <= width; ++j)
+      tables->signed_orders(static_cast<Eigen::Index>(k), j + width) = tables->by_node.signed_order(k, j);
+  return *translation_cache_.emplace(r, std::move(tables)).first->second;
+}
+
+const BesselTable& SE2SpectrumPlan::translation_bessel(double r) const {
+  return translation_tables(r).by_node;
+}
+
+const Eigen::MatrixXd& SE2SpectrumPlan::translation_bessel_signed(double r) const {
+  return translation_tables(r).signed_orders;
 }
 
 Eigen::MatrixXcd SE2SpectrumPlan::position_row(std::span<const SE2FactorPtr> factors) const {
-  const int d = dimension();
-  Eigen::MatrixXcd rows(static_cast<Eigen::Index>(node_count()), d);
-  Eigen::RowVectorXcd v(d);
-  for (std::size_t k = 0; k < node_count(); ++k) {
-    // e_0^T F_K ... F_1: multiply from the tip factor down to the base factor.
-    v.setZero();
-    v(band_limit_) = 1.0;
-    for (auto it = factors.rbegin(); it != factors.rend(); ++it) (*it)->apply_right(*this, k, v);
-    rows.row(static_cast<Eigen::Index>(k)) = v;
-  }
+  // e_0^T F_K ... F_1 at every node: start from e_0 and multiply from the tip factor down to the
+  // base factor.
+  Eigen::MatrixXcd rows = Eigen::MatrixXcd::Zero(static_cast<Eigen::Index>(node_count()), dimension());
+  rows.col(band_limit_).setOnes();
+  for (auto it = factors.rbegin(); it != factors.rend(); ++it) (*it)->apply_right(*this, rows);
   return rows;
 }
 

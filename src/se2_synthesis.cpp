@@ -54,22 +54,12 @@ SE2PolarSynthesis::SE2PolarSynthesis(const SE2SpectrumPlan& plan, const GridDens
   if (r_axis.start < 0.0) throw InvalidInput("grid.r.start", "must be >= 0");
   template_.values.clear();
 
-  const auto r_count = static_cast<Eigen::Index>(r_axis.count);
-  const auto nodes = static_cast<Eigen::Index>(node_count_);
   std::vector<double> arguments(r_axis.count * node_count_);
   for (std::size_t j = 0; j < r_axis.count; ++j)
     for (std::size_t k = 0; k < node_count_; ++k)
       arguments[j * node_count_ + k] = r_axis.value(j) * plan.node(k);
-  const BesselTable bessel(band_limit_, arguments);
-
-  radial_.assign(static_cast<std::size_t>(band_limit_ + 1), Eigen::MatrixXd(r_count, nodes));
-  const auto& mu = plan.quadrature().weights;
-  for (Eigen::Index j = 0; j < r_count; ++j)
-    for (Eigen::Index k = 0; k < nodes; ++k) {
-      const std::size_t i = static_cast<std::size_t>(j) * node_count_ + static_cast<std::size_t>(k);
-      for (int n = 0; n <= band_limit_; ++n)
-        radial_[static_cast<std::size_t>(n)](j, k) = mu[static_cast<std::size_t>(k)] * bessel.at(i, n);
-    }
+  radial_ = BesselTable(band_limit_, arguments);
+  mu_ = plan.quadrature().weights;
 
   const auto phi_count = static_cast<Eigen::Index>(phi_axis.count);
   angular_.resize(2 * band_limit_ + 1, phi_count);
@@ -87,19 +77,35 @@ GridDensity SE2PolarSynthesis::execute(const Eigen::MatrixXcd& position_row) con
   if (position_row.rows() != static_cast<Eigen::Index>(node_count_) ||
       position_row.cols() != 2 * band_limit_ + 1)
     throw InvalidInput("position_row", "shape does not match the synthesis plan");
-  const Eigen::Index r_count = radial_.front().rows();
-  // Real coefficient matrix [Re a_0, Re a_1..a_M, Im a_1..a_M] per radius, where
-  // a_n(r) = i^(-n) int f^_0n(p) J_{-n}(p r) p dp and J_{-n} = (-1)^n J_n.
+  const auto r_count = static_cast<Eigen::Index>(template_.axes[0].count);
+  const std::size_t width = static_cast<std::size_t>(band_limit_) + 1;
+  // w(k, n) = mu_k f^_0n(p_k) for n = 0..M, split into real and imaginary parts.
+  std::vector<double> w_re(node_count_ * width), w_im(node_count_ * width);
+  for (std::size_t k = 0; k < node_count_; ++k)
+    for (std::size_t n = 0; n < width; ++n) {
+      const cd v = mu_[k] * position_row(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(n) + band_limit_);
+      w_re[k * width + n] = v.real();
+      w_im[k * width + n] = v.imag();
+    }
+  // a_n(r_j) = i^(-n) (-1)^n sum_k w(k, n) J_n(p_k r_j)   (J_{-n} = (-1)^n J_n), laid out as the
+  // real coefficient matrix [Re a_0, Re a_1..a_M, Im a_1..a_M] per radius.
   Eigen::MatrixXd coefficients(r_count, 2 * band_limit_ + 1);
-  Eigen::MatrixXd column(static_cast<Eigen::Index>(node_count_), 2);
-  Eigen::MatrixXd sums(r_count, 2);
-  for (int n = 0; n <= band_limit_; ++n) {
-    column.col(0) = position_row.col(n + band_limit_).real();
-    column.col(1) = position_row.col(n + band_limit_).imag();
-    sums.noalias() = radial_[static_cast<std::size_t>(n)] * column;
-    const cd factor = i_power(-n) * parity(n);
-    for (Eigen::Index j = 0; j < r_count; ++j) {
-      const cd a = factor * cd(sums(j, 0), sums(j, 1));
+  std::vector<double> acc_re(width), acc_im(width);
+  for (Eigen::Index j = 0; j < r_count; ++j) {
+    std::fill(acc_re.begin(), acc_re.end(), 0.0);
+    std::fill(acc_im.begin(), acc_im.end(), 0.0);
+    const double* bessel = radial_.data() + static_cast<std::size_t>(j) * node_count_ * width;
+    for (std::size_t k = 0; k < node_count_; ++k) {
+      const double* b = bessel + k * width;
+      const double* wr = w_re.data() + k * width;
+      const double* wi = w_im.data() + k * width;
+      for (std::size_t n = 0; n < width; ++n) {
+        acc_re[n] += b[n] * wr[n];
+        acc_im[n] += b[n] * wi[n];
+      }
+    }
+    for (int n = 0; n <= band_limit_; ++n) {
+      const cd a = i_power(-n) * parity(n) * cd(acc_re[static_cast<std::size_t>(n)], acc_im[static_cast<std::size_t>(n)]);
       coefficients(j, n) = a.real();
       if (n > 0) coefficients(j, band_limit_ + n) = a.imag();
     }

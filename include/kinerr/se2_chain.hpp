@@ -74,9 +74,9 @@ class SE2Factor {
   /// [m + M, n + M], at the plan's node k.
   virtual void fourier_matrix(const SE2SpectrumPlan& plan, std::size_t k,
                               Eigen::MatrixXcd& out) const = 0;
-  /// v <- v F(p_k) for a row vector v of length 2M+1 (what the position marginal needs).
-  virtual void apply_right(const SE2SpectrumPlan& plan, std::size_t k,
-                           Eigen::RowVectorXcd& v) const = 0;
+  /// rows(k, :) <- rows(k, :) F(p_k) for every node k at once: `rows` is (nodes x (2M+1)). This is
+  /// the hot path of the position marginal, which needs only row m = 0 of the chain's spectrum.
+  virtual void apply_right(const SE2SpectrumPlan& plan, Eigen::MatrixXcd& rows) const = 0;
   /// F(0) is diagonal with entries E[exp(i n theta)], the orientation's Fourier coefficients.
   virtual std::complex<double> orientation_coefficient(int n) const = 0;
 };

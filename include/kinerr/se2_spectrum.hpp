@@ -69,6 +69,9 @@ class SE2SpectrumPlan {
 
   /// J_0..J_{2M}(p_k r) for all nodes k (rows k), cached per r.
   const BesselTable& translation_bessel(double r) const;
+  /// The same values as a column-major (nodes x (4M+1)) matrix of signed orders: column j + 2M
+  /// holds J_j(p_k r) for j = -2M..2M. Cached per r alongside translation_bessel().
+  const Eigen::MatrixXd& translation_bessel_signed(double r) const;
 
   /// Row m = 0 of the chain's spectrum at every node: a (nodes x (2M+1)) matrix whose row k is
   /// e_0^T F_K^(p_k) ... F_1^(p_k), column n + M. This is all the position marginal needs.
@@ -83,7 +86,12 @@ class SE2SpectrumPlan {
  private:
   int band_limit_;
   RadialQuadrature quadrature_;
-  mutable std::map<double, std::unique_ptr<BesselTable>> translation_cache_;
+  struct TranslationTables {
+    BesselTable by_node;
+    Eigen::MatrixXd signed_orders;
+  };
+  const TranslationTables& translation_tables(double r) const;
+  mutable std::map<double, std::unique_ptr<TranslationTables>> translation_cache_;
 };
 
 }  // namespace kinerr

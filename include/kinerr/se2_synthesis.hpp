@@ -22,7 +22,8 @@
 namespace kinerr {
 
 /// Plan for the position marginal on a polar grid (r_j, phi_l): the table mu_k J_n(p_k r_j) and
-/// the angular synthesis matrix are built once; execute() is two dense matrix products.
+/// the angular synthesis matrix are built once; execute() is one weighted reduction over the
+/// nodes per radius and one dense matrix product.
 class SE2PolarSynthesis {
  public:
   /// @throws InvalidInput if the template is not a polar_rphi grid or has r < 0.
@@ -35,7 +36,8 @@ class SE2PolarSynthesis {
   GridDensity template_;
   int band_limit_;
   std::size_t node_count_;
-  std::vector<Eigen::MatrixXd> radial_;  // per n = 0..M: (r_count x nodes), mu_k J_n(p_k r_j)
+  BesselTable radial_;     // J_n(p_k r_j) at argument index j * nodes + k, n = 0..M
+  std::vector<double> mu_; // quadrature weights
   Eigen::MatrixXd angular_;              // (2M+1) x phi_count: [1; 2 cos n phi; 2 sin n phi]/2pi
 };
 

@@ -1,0 +1,95 @@
+#!/usr/bin/python3
+"""Peer: the paper's computation as a competent numpy/scipy user would write it, timed in-process
+next to kinerr's own in-process benchmark on the same grid.
+
+Computation (docs/conventions.md): three unit links at theta0 = 30 deg, eq. 9 wrapped normals
+(c_n = exp(-n^2 sigma2)), |m|, |n| <= 10, p_k = 0.2 k (k = 1..300), position marginal p(r, phi) on the
+200 x 360 polar grid r_j = (j + 1/2) 0.016, phi_l = 2 pi l / 360. Vectorised: Bessel tables from
+scipy.special.jv on whole arrays, the chain product with matmul, the syntheses with einsum/matmul;
+it uses the same Hermitian symmetry as kinerr (only n >= 0 summed) so the comparison is fair.
+
+Usage: /usr/bin/python3 bench/peers/paper_numpy.py [--kinerr-bench build/bench/kinerr_bench]
+        [--check DENSITY.npy]
+Prints the peer's median time, kinerr's medians (if the benchmark binary is given) and the ratio.
+"""
+import argparse
+import json
+import subprocess
+import sys
+import time
+
+import numpy as np
+from scipy.special import jv
+
+M = 10
+L = 1.0
+THETA0 = np.pi / 6
+P = 0.2 * np.arange(1, 301)
+MU = 0.2 * P  # weights of the paper's rule for int h(p) p dp
+R = (np.arange(200) + 0.5) * 0.016
+PHI = 2 * np.pi * np.arange(360) / 360
+
+
+def paper_marginal(sigma2):
+    n = np.arange(-M, M + 1)
+    k = n[:, None] - n[None, :]  # m - n
+    c = np.exp(-(n ** 2) * sigma2) * np.exp(1j * n * THETA0)
+    # eq. 9: rho_mn(p) = i^(n-m) J_{m-n}(p L) e^{i n theta0} c_n, for all p at once: (P, d, d)
+    link = (1j ** (-k))[None] * jv(k[None], P[:, None, None] * L) * c[None, None, :]
+    row = (link @ link @ link)[:, M, :]  # row m = 0 of the chain product, (P, d)
+    nn = np.arange(0, M + 1)
+    # F_n(r) = sum_k mu_k row_k,n J_{-n}(p_k r), n >= 0, J_{-n} = (-1)^n J_n
+    bessel = jv(nn[None, None, :], R[:, None, None] * P[None, :, None])  # (R, P, M+1)
+    weighted = row[:, M:] * MU[:, None] * ((-1.0) ** nn)[None, :]
+    a = np.einsum("rpn,pn->rn", bessel, weighted) * (1j ** (-nn))[None, :]
+    angular = np.exp(-1j * np.outer(nn, PHI))  # (M+1, Phi)
+    scale = np.where(nn == 0, 1.0, 2.0)[None, :]
+    return ((a * scale) @ angular).real / (2 * np.pi)  # (R, Phi)
+
+
+def median_time(fn, repeats):
+    fn()
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return float(np.median(times))
+
+
+def kinerr_medians(binary):
+    out = subprocess.run(
+        [binary, "--benchmark_filter=BM_PaperPolarMarginal", "--benchmark_format=json",
+         "--benchmark_repetitions=5", "--benchmark_report_aggregates_only=true"],
+        check=True, capture_output=True, text=True).stdout
+    medians = {}
+    for b in json.loads(out)["benchmarks"]:
+        if b.get("aggregate_name") == "median":
+            unit = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}[b["time_unit"]]
+            medians[b["run_name"]] = b["real_time"] * unit
+    return medians
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--kinerr-bench", help="path of kinerr_bench")
+    parser.add_argument("--check", help="kinerr's polar density .npy for the same case (sigma2 0.1)")
+    parser.add_argument("--repeats", type=int, default=20)
+    args = parser.parse_args()
+
+    peer = median_time(lambda: paper_marginal(0.1), args.repeats)
+    print(f"numpy/scipy peer, paper marginal on 200x360 polar grid: median {peer * 1e3:.2f} ms")
+    if args.check:
+        ours = np.load(args.check)
+        theirs = paper_marginal(0.1)
+        diff = np.abs(ours - theirs).max() / np.abs(theirs).max()
+        print(f"max |kinerr - peer| / max|peer| = {diff:.2e}")
+        if diff > 1e-10:
+            sys.exit("kinerr and the peer disagree")
+    if args.kinerr_bench:
+        for name, seconds in sorted(kinerr_medians(args.kinerr_bench).items()):
+            print(f"kinerr {name}: median {seconds * 1e3:.3f} ms  ({peer / seconds:.1f}x faster than the peer)")
+
+
+if __name__ == "__main__":
+    main()
