@@ -46,7 +46,7 @@ int run_paper(const std::filesystem::path& out_dir) {
     const auto& mc = result.densities.at("monte_carlo").at("cartesian");
     kinerr::DensityFigure figure;
     std::ostringstream title;
-    title << "Marginal error density p(x, y), sigma^2 = " << c.sigma2 << " (paper Fig. "
+    title << "Marginal error density p(x, y), σ² = " << c.sigma2 << " (paper Fig. "
           << (c.sigma2 < 0.2 ? 2 : 3) << ")";
     figure.title = title.str();
     figure.panels = {{&fourier, "Fourier propagation (M = 10)"}, {&brute, "Brute force (60^3)"}};

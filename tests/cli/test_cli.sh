@@ -17,14 +17,15 @@ chain:
   links:
     - {length: 100, nominal_angle: 20, joint_error: {family: wrapped_normal, stddev: 25}}
     - {length: 80, nominal_angle: 40, joint_error: {family: wrapped_normal, stddev: 35}}
+    - {length: 60, nominal_angle: -30, joint_error: {family: wrapped_normal, stddev: 30}}
 fourier:
   band_limit: 16
-  p_grid: {rule: gauss_legendre, p_max: 0.4, panels: 20, order: 10}
+  p_grid: {rule: gauss_legendre, p_max: 1.0, panels: 40, order: 10}
 methods:
   fourier: true
-  monte_carlo: {samples: 200000, seed: 7}
+  monte_carlo: {samples: 1000000, seed: 7}
 grids:
-  cartesian: {x: [-200, 200], y: [-200, 200], count: 48}
+  cartesian: {x: [-250, 250], y: [-250, 250], count: 48}
   orientation: {count: 36}
 YAML
 if ! "$kinerr" run "$work/good.yaml" --out "$work/out" > "$work/stdout" 2> "$work/stderr"; then
@@ -45,10 +46,17 @@ assert meta["axes"][0]["unit"] == "cm"
 assert meta["method"] == "fourier" and "normalisation" in meta
 step = meta["axes"][0]["step"] * meta["axes"][1]["step"]
 mass = a.sum() * step
-assert abs(mass - 1) < 0.02, mass
+assert abs(mass - 1) < 0.01, mass
 mc = np.load(f"{d}/two-link-monte_carlo-cartesian.npy")
 l1 = np.abs(a - mc).sum() * step
-assert l1 < 0.15, l1
+# Expected L1 of pure sampling noise: sqrt(2/pi) sum_i sqrt(q_i (1 - q_i) / N) over cell
+# probabilities q_i. Fourier point values at cell centres differ from cell averages on these
+# 10.4 cm cells by about 0.055 in L1 (measured against 4e6 samples, falling to 0.02-0.03 on
+# 5.2 cm cells), so 0.07 is allowed on top of the noise.
+n = 1_000_000
+q = mc * step
+noise = np.sqrt(2 / np.pi) * np.sqrt(q * (1 - q) / n).sum()
+assert l1 < noise + 0.07, (l1, noise)
 PY
 then fail "python check of the outputs"; fi
 grep -q "L1(fourier, monte_carlo)" "$work/stdout" || fail "summary table lacks the L1 line: $(cat "$work/stdout")"
