@@ -223,6 +223,13 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
   if (const int error = file.close(); error != 0) fail(path, "close failed", error);
   if (::rename(temporary.c_str(), path.c_str()) != 0) fail(path, "rename failed", errno);
   file.commit();
+  // Make the rename itself durable; the file is complete either way, so errors are ignored.
+  const fs::path directory = parent.empty() ? fs::path(".") : parent;
+  if (const int dir_fd = ::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+      dir_fd >= 0) {
+    ::fsync(dir_fd);
+    ::close(dir_fd);
+  }
 }
 
 std::string encode_npy(std::span<const std::size_t> shape, std::span<const double> values) {
