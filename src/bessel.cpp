@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include "kinerr/errors.hpp"
 
@@ -330,19 +331,27 @@ Index miller_start(Index n_top, double x) {
   return m + (m & 1);  // even, so that the sum rule collects f_M, f_{M-2}, ..., f_0
 }
 
-// Start orders for one top order N and x in [0, kHankelThreshold), tabulated on cells of width
-// 1/2 at each cell's upper end (the start order does not decrease with x).
+// Start orders for one top order N and x in [0, limit()) (the whole Miller range x < 25 and the
+// orders above x for 25 <= x < N), tabulated on cells of width 1/2 at each cell's upper end (the
+// start order does not decrease with x) and computed when first needed.
 class MillerStarts {
  public:
-  explicit MillerStarts(Index n_top) {
-    for (int i = 0; i < kCells; ++i) starts_[i] = miller_start(n_top, (i + 1) / kCellsPerUnit);
+  explicit MillerStarts(Index n_top)
+      : n_top_(n_top),
+        starts_(static_cast<std::size_t>(std::max(kHankelThreshold, static_cast<double>(n_top)) *
+                                         kCellsPerUnit)) {}
+  double limit() const { return static_cast<double>(starts_.size()) / kCellsPerUnit; }
+  Index operator()(double x) {
+    const std::size_t cell = static_cast<std::size_t>(x * kCellsPerUnit);
+    Index& m = starts_[cell];
+    if (m == 0) m = miller_start(n_top_, static_cast<double>(cell + 1) / kCellsPerUnit);
+    return m;
   }
-  Index operator()(double x) const { return starts_[static_cast<std::size_t>(x * kCellsPerUnit)]; }
 
  private:
   static constexpr double kCellsPerUnit = 2.0;
-  static constexpr int kCells = static_cast<int>(kHankelThreshold * kCellsPerUnit);
-  std::array<Index, kCells> starts_{};
+  Index n_top_;
+  std::vector<Index> starts_;  // 0: not computed yet
 };
 
 // Collects the backward recurrence into out[0..n_max]. A value stored before r rescalings is
@@ -494,11 +503,28 @@ inline double series_term(Index n, double t, double q) {
   return t * (1.0 - q / a * (1.0 - 0.5 * q / (a + 1.0)));
 }
 
-// ---------------------------------------------------------------------------------------------
-// One argument, all orders 0..n_max into out (x >= 0 finite). start gives Miller's start order
-// for x < kHankelThreshold.
+// Orders 0..top at x >= kHankelThreshold from jm = J_0 and jc = J_1: the forward recurrence up to
+// min(top, x), and for top > x the backward recurrence for the orders above x, matched to the
+// forward values at n_fwd - 1 and n_fwd by least squares (two consecutive orders cannot both be
+// near a zero).
 template <class Start>
-void all_orders(Index n_max, double x, double* out, const Start& start) {
+void from_j0_j1(Index top, double x, double jm, double jc, double* out, Start&& start) {
+  out[0] = jm;
+  if (top == 0) return;
+  out[1] = jc;
+  const Index n_fwd = static_cast<double>(top) < x ? top : static_cast<Index>(x);
+  forward(2.0 / x, jm, jc, n_fwd, [out](Index n, double v) { out[n] = v; });
+  if (top == n_fwd) return;
+  StoreAll sink(out, top);
+  const BackwardResult r = backward(x, start(top, x), n_fwd - 1, n_fwd + 1, sink);
+  sink.finish(n_fwd + 1, (jm * r.f_lo + jc * r.f_lo1) / (r.f_lo * r.f_lo + r.f_lo1 * r.f_lo1));
+}
+
+// ---------------------------------------------------------------------------------------------
+// One argument, all orders 0..n_max into out (x >= 0 finite). start(n_top, x) gives Miller's start
+// order.
+template <class Start>
+void all_orders(Index n_max, double x, double* out, Start&& start) {
   if (x < kSeriesLimit) {
     const double q = 0.25 * x * x;
     const double half_x = 0.5 * x;
@@ -522,20 +548,10 @@ void all_orders(Index n_max, double x, double* out, const Start& start) {
     sink.finish(0, 1.0 / (r.sum - r.f_lo));
     return;
   }
-  double jm;
-  double jc;
-  hankel_j0_j1(x, jm, jc);
-  out[0] = jm;
-  if (top == 0) return;
-  out[1] = jc;
-  const Index n_fwd = static_cast<double>(top) < x ? top : static_cast<Index>(x);
-  forward(2.0 / x, jm, jc, n_fwd, [out](Index n, double v) { out[n] = v; });
-  if (top == n_fwd) return;
-  // Orders above x: backward recurrence matched to the forward values at n_fwd - 1 and n_fwd by
-  // least squares (two consecutive orders cannot both be near a zero).
-  StoreAll sink(out, top);
-  const BackwardResult r = backward(x, miller_start(top, x), n_fwd - 1, n_fwd + 1, sink);
-  sink.finish(n_fwd + 1, (jm * r.f_lo + jc * r.f_lo1) / (r.f_lo * r.f_lo + r.f_lo1 * r.f_lo1));
+  double j0;
+  double j1;
+  hankel_j0_j1(x, j0, j1);
+  from_j0_j1(top, x, j0, j1, out, start);
 }
 
 inline void all_orders(Index n_max, double x, double* out) {
@@ -574,22 +590,25 @@ double one_order(Index n, double x) {
 // Several arguments at once (BesselTable).
 
 // Hankel arguments are processed in blocks of kHankelChunks pairs: first J_0, J_1 for the whole
-// block, then the forward recurrences. Each stage is a loop of independent iterations, so that
-// the processor overlaps the long dependency chains of several pairs.
+// block, then the recurrences. Each stage is a loop of independent iterations, so that the
+// processor overlaps the long dependency chains of several pairs.
 constexpr int kHankelChunks = 4;
 
-// Every x in [kHankelThreshold, kSinCosLimit), n_max <= min x; chunks <= kHankelChunks pairs with
-// output rows out[2 c], out[2 c + 1].
-void hankel_block(Index n_max, const std::array<Vec2, kHankelChunks>& x, int chunks,
-                  double* const* out) {
-  std::array<Vec2, kHankelChunks> jm;
-  std::array<Vec2, kHankelChunks> jc;
+// J_0 and J_1 for chunks <= kHankelChunks pairs of x in [kHankelThreshold, kSinCosLimit).
+void hankel_block(const std::array<Vec2, kHankelChunks>& x, int chunks,
+                  std::array<Vec2, kHankelChunks>& jm, std::array<Vec2, kHankelChunks>& jc) {
   for (int c = 0; c < chunks; ++c) {
     Vec2 sn;
     Vec2 cs;
     sincos_reduced(x[c], sn, cs);
     hankel_j0_j1(x[c], std::min(x[c][0], x[c][1]), sn, cs, jm[c], jc[c]);
   }
+}
+
+// Orders 0..n_max <= min x from hankel_block's J_0, J_1 into rows out[2 c], out[2 c + 1].
+void forward_block(Index n_max, const std::array<Vec2, kHankelChunks>& x, int chunks,
+                   std::array<Vec2, kHankelChunks>& jm, std::array<Vec2, kHankelChunks>& jc,
+                   double* const* out) {
   for (int c = 0; c < chunks; ++c) {
     double* const a = out[2 * c];
     double* const b = out[2 * c + 1];
@@ -753,32 +772,51 @@ BesselTable::BesselTable(int max_order, std::span<const double> arguments) {
   double* const base = values_.data();
   auto row = [base, stride](std::size_t i) { return base + i * stride; };
   const bool group_miller = n_max <= kLongOrderRange;
-  const MillerStarts starts(group_miller ? n_max : 0);
+  MillerStarts starts(group_miller ? n_max : 0);
   auto start = [&starts, group_miller, n_max](Index n_top, double x) {
-    return group_miller && n_top == n_max ? starts(x) : miller_start(n_top, x);
+    return group_miller && n_top == n_max && x < starts.limit() ? starts(x)
+                                                                : miller_start(n_top, x);
   };
-  // Arguments wait in a group of their regime until it is full.
+  // Arguments wait in a group of their regime until it is full: Hankel arguments with all orders
+  // below x, Hankel arguments with orders above x (vector J_0, J_1, then one by one), Miller.
   Group<2 * kHankelChunks> hankel;
+  Group<2 * kHankelChunks> hankel_tail;
   Group<4> miller;
-  auto run_hankel = [&](int chunks) {
+  auto run_hankel = [&](Group<2 * kHankelChunks>& group, bool tail, int chunks) {
     std::array<Vec2, kHankelChunks> v;
     std::array<double*, 2 * kHankelChunks> out;
     for (int c = 0; c < chunks; ++c) {
-      const std::size_t i0 = hankel.index[2 * c];
-      const std::size_t i1 = hankel.index[2 * c + 1];
+      const std::size_t i0 = group.index[2 * c];
+      const std::size_t i1 = group.index[2 * c + 1];
       v[c] = Vec2{std::abs(arguments[i0]), std::abs(arguments[i1])};
       out[2 * c] = row(i0);
       out[2 * c + 1] = row(i1);
     }
-    hankel_block(n_max, v, chunks, out.data());
+    std::array<Vec2, kHankelChunks> jm;
+    std::array<Vec2, kHankelChunks> jc;
+    hankel_block(v, chunks, jm, jc);
+    if (!tail) {
+      forward_block(n_max, v, chunks, jm, jc, out.data());
+      return;
+    }
+    for (int c = 0; c < chunks; ++c)
+      for (int l = 0; l < 2; ++l)
+        from_j0_j1(n_max, v[c][l], jm[c][l], jc[c][l], out[2 * c + l], start);
+  };
+  auto flush_hankel = [&](Group<2 * kHankelChunks>& group, bool tail) {
+    if (group.size >= 2) run_hankel(group, tail, group.size / 2);
+    if (group.size % 2 == 1) {
+      const std::size_t i = group.index[group.size - 1];
+      all_orders(n_max, std::abs(arguments[i]), row(i), start);
+    }
+    group.size = 0;
   };
   for (std::size_t i = 0; i < count_; ++i) {
     const double x = std::abs(arguments[i]);
     if (x >= kHankelThreshold && x < kSinCosLimit && static_cast<double>(n_max) <= x) {
-      if (hankel.add(i)) {
-        run_hankel(kHankelChunks);
-        hankel.size = 0;
-      }
+      if (hankel.add(i)) flush_hankel(hankel, false);
+    } else if (x >= kHankelThreshold && x < kSinCosLimit && group_miller) {
+      if (hankel_tail.add(i)) flush_hankel(hankel_tail, true);
     } else if (group_miller && x >= kSeriesLimit && x < kHankelThreshold) {
       if (miller.add(i)) {
         std::array<double, 4> v;
@@ -795,12 +833,8 @@ BesselTable::BesselTable(int max_order, std::span<const double> arguments) {
       all_orders(n_max, x, row(i), start);
     }
   }
-  // Leftovers: whole pairs of Hankel arguments, then one at a time.
-  if (hankel.size >= 2) run_hankel(hankel.size / 2);
-  if (hankel.size % 2 == 1) {
-    const std::size_t i = hankel.index[hankel.size - 1];
-    all_orders(n_max, std::abs(arguments[i]), row(i), start);
-  }
+  flush_hankel(hankel, false);
+  flush_hankel(hankel_tail, true);
   for (int l = 0; l < miller.size; ++l) {
     const std::size_t i = miller.index[l];
     all_orders(n_max, std::abs(arguments[i]), row(i), start);
