@@ -1,9 +1,11 @@
 add_library(kinerr
   bessel.cpp
   config.cpp
+  csv.cpp
   grid.cpp
   io.cpp
   joint_error.cpp
+  joint_error_families.cpp
   plot.cpp
   run.cpp
   se2_chain.cpp

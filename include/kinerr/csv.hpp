@@ -1,0 +1,30 @@
+#pragma once
+// Small numeric CSV files: measured joint-angle errors and link end-frame errors.
+//
+// Format: comma-separated numbers, one record per line; blank lines and lines starting with '#'
+// are ignored; the first non-comment line may be a header of column names (it is taken as a
+// header if any of its cells is not a number). Every record must have as many cells as the first.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace kinerr {
+
+struct CsvTable {
+  std::string source;                     ///< file name, for messages
+  std::vector<std::string> header;        ///< column names; empty if the file has none
+  std::vector<std::vector<double>> rows;  ///< rows[i][j]: record i, column j
+  std::vector<int> lines;                 ///< 1-based line number of each record
+
+  std::size_t columns() const { return rows.empty() ? header.size() : rows.front().size(); }
+  /// Index of the column called `name`. @throws InvalidInput naming `field` if there is none.
+  std::size_t column(const std::string& name, const std::string& field) const;
+};
+
+/// Parses CSV text. @throws InvalidInput ("FIELD: SOURCE line N: problem") for a cell that is
+/// not a finite number, records of different lengths, or no records at all.
+CsvTable parse_csv(const std::string& text, const std::string& source, const std::string& field);
+/// Reads and parses a file. @throws InvalidInput naming `field` and the path if it cannot be read.
+CsvTable read_csv(const std::filesystem::path& path, const std::string& field);
+
+}  // namespace kinerr
