@@ -6,12 +6,11 @@
 
 namespace kinerr {
 
-/// Wraps an angle to the half-open interval [-pi, pi).
+/// Wraps an angle to the half-open interval [-pi, pi). std::remainder is exact, so angles that
+/// are already in range come back unchanged (no rounding to multiples of ulp(pi)).
 inline double wrap_angle(double angle) {
-  constexpr double two_pi = 2.0 * std::numbers::pi;
-  double wrapped = std::fmod(angle + std::numbers::pi, two_pi);
-  if (wrapped < 0.0) wrapped += two_pi;
-  return wrapped - std::numbers::pi;
+  const double wrapped = std::remainder(angle, 2.0 * std::numbers::pi);
+  return wrapped < std::numbers::pi ? wrapped : wrapped - 2.0 * std::numbers::pi;
 }
 
 /// g = (x, y, theta): rotation by theta followed by translation (x, y), i.e. the homogeneous
