@@ -151,9 +151,9 @@ ChainPlan plan_chain(std::span<const SE2FactorPtr> factors) {
   return plan;
 }
 
-/// The same product as plan_chain(factorize(chain)), element for element.
-ChainPlan plan_chain(const SE2Chain& chain) {
-  chain.validate();
+/// The chain's product base R_1 T(L_1) ... R_n T(L_n) tool built from its links directly, with
+/// each random joint drawn from its model.
+ChainPlan direct_plan(const SE2Chain& chain) {
   ChainPlan plan;
   plan.add_fixed(chain.base);
   for (const SE2Link& link : chain.links) {
@@ -161,12 +161,36 @@ ChainPlan plan_chain(const SE2Chain& chain) {
       const auto* normal = dynamic_cast<const WrappedNormal*>(link.joint_error.get());
       plan.add_random(
           {nullptr, link.joint_error.get(), link.nominal_angle, normal ? normal->stddev() : 0.0});
-    } else
+    } else {
       plan.add_fixed(SE2::rotation(link.nominal_angle));
+    }
     plan.add_fixed(SE2::translation(link.length, 0.0));
   }
   plan.add_fixed(chain.tool);
   return plan;
+}
+
+bool frames_close(const Frame& a, const Frame& b) {
+  constexpr double kTolerance = 1e-12;
+  const double scale = 1.0 + std::max(std::abs(a.x), std::abs(a.y));
+  return std::abs(a.x - b.x) <= kTolerance * scale && std::abs(a.y - b.y) <= kTolerance * scale &&
+         std::abs(a.c - b.c) <= kTolerance && std::abs(a.s - b.s) <= kTolerance;
+}
+
+/// True if `direct` describes the same random product as `general` (from factorize()): the same
+/// deterministic parts and, in the same places, random factors whose nominal value is the joint's
+/// rotation. Anything else that factorize() draws (length or frame errors) adds random factors or
+/// changes the fixed parts, and then the general plan must be used.
+bool same_product(const ChainPlan& general, const ChainPlan& direct) {
+  if (general.random.size() != direct.random.size()) return false;
+  if (!frames_close(general.lead, direct.lead)) return false;
+  for (std::size_t j = 0; j < general.random.size(); ++j) {
+    if (!frames_close(general.tails[j], direct.tails[j])) return false;
+    const Frame nominal = to_frame(general.random[j].factor->nominal());
+    if (!frames_close(nominal, to_frame(SE2::rotation(direct.random[j].nominal_angle))))
+      return false;
+  }
+  return true;
 }
 
 /// T(x, y) R(angle), with flags for the parts that are not the identity.
@@ -389,7 +413,7 @@ class CompensatedSum {
 /// More threads than this are not started.
 constexpr int kMaxThreads = 256;
 
-int resolve_threads(int requested) {
+int sampler_threads(int requested) {
   if (requested < 0) throw InvalidInput("threads", "must be >= 0 (0: all hardware threads)");
   if (requested > 0) return std::min(requested, kMaxThreads);
   return std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, kMaxThreads);
@@ -458,7 +482,7 @@ void run_monte_carlo(const ChainPlan& plan, std::span<GridDensity> grids,
                         " samples exceed the limit of 2^40; at about 2e7 samples/s they would "
                         "take about " +
                         std::to_string(options.samples / 20'000'000 / 3600) + " hours");
-  const int requested_threads = resolve_threads(options.threads);
+  const int requested_threads = sampler_threads(options.threads);
   const GridSet set = prepare_grids(grids);
 
   const std::uint64_t blocks = (options.samples + kMonteCarloBlockSize - 1) / kMonteCarloBlockSize;
@@ -562,7 +586,10 @@ void monte_carlo(std::span<const SE2FactorPtr> factors, std::span<GridDensity> g
 
 void monte_carlo(const SE2Chain& chain, std::span<GridDensity> grids,
                  const MonteCarloOptions& options) {
-  run_monte_carlo(plan_chain(chain), grids, options);
+  const std::vector<SE2FactorPtr> factors = factorize(chain);  // validates; owns the factors
+  const ChainPlan general = plan_chain(factors);
+  const ChainPlan direct = direct_plan(chain);
+  run_monte_carlo(same_product(general, direct) ? direct : general, grids, options);
 }
 
 void brute_force(std::span<const SE2FactorPtr> factors, std::span<GridDensity> grids,
@@ -573,7 +600,7 @@ void brute_force(std::span<const SE2FactorPtr> factors, std::span<GridDensity> g
     throw ResourceLimit("brute_force.samples_per_factor: " + std::to_string(k_values) +
                         " values per factor exceed the limit of " +
                         std::to_string(kMaxBruteForceSamplesPerFactor));
-  const int requested_threads = resolve_threads(options.threads);
+  const int requested_threads = sampler_threads(options.threads);
   const ChainPlan plan = plan_chain(factors);
   const std::size_t random_count = plan.random.size();
 

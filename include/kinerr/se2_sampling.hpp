@@ -47,13 +47,14 @@ struct BruteForceOptions {
 void monte_carlo(std::span<const SE2FactorPtr> factors, std::span<GridDensity> grids,
                  const MonteCarloOptions& options);
 
-/// monte_carlo() of the chain's product base R_1 T(L_1) ... R_n T(L_n) tool, drawing each random
-/// joint's error from its model directly instead of through SE2Factor::sample(). The draws are
-/// the same as those of monte_carlo(factorize(chain), ...) with the same options (one
-/// AngleErrorModel::sample() per random joint, in chain order), so the histograms agree up to
-/// poses within rounding of a cell edge; this path is faster (fewer virtual calls and angle
-/// wraps per draw: a WrappedNormal joint's draw is its sample() without the final wrap to
-/// [-pi, pi), which changes no cos or sin). @throws as monte_carlo() and SE2Chain::validate() do.
+/// monte_carlo(factorize(chain), grids, options), faster where the chain's only random elements
+/// are its joints: each joint's error is then drawn from its model directly instead of through
+/// SE2Factor::sample() (fewer virtual calls and angle wraps per draw; a WrappedNormal joint's
+/// draw is its sample() without the final wrap to [-pi, pi), which changes no cos or sin). The
+/// draws are the same (one AngleErrorModel::sample() per random joint, in chain order), so the
+/// histograms agree up to poses within rounding of a cell edge. When factorize() yields other
+/// random or extra fixed factors (e.g. link length or frame errors), the factor path is used.
+/// @throws as monte_carlo() and factorize() do.
 void monte_carlo(const SE2Chain& chain, std::span<GridDensity> grids,
                  const MonteCarloOptions& options);
 
