@@ -176,11 +176,12 @@ TEST(BesselReference, TableMatchesMpmath) {
 }
 
 // libstdc++'s std::cyl_bessel_j as an independent second implementation on dense sweeps. Its own
-// error dominates: against the mpmath reference it reaches 1e-13 for x < 200 and 1.3e-11 for
-// large x (asymptotic forms with few terms). The tolerances are those levels with a margin; they
-// still catch a wrong regime, order or sign, which gives errors of order 1.
+// error dominates: on the mpmath reference rows it is off by up to 1.2e-13 for x <= n and up to
+// 1.3e-11 for large x (where this implementation is within 1e-15), and it differs from this
+// implementation by 7.8e-13 on [0, 200]. The tolerances are those levels with a margin; they still
+// catch a wrong regime, order or sign, which gives errors of order 1.
 constexpr double kStdHotRangeTolerance = 2e-12;  // largest seen: 7.8e-13 (n = 38, x = 199.8)
-constexpr double kStdWideTolerance = 3e-11;      // largest seen: 1.4e-11 (n = 119, x = 980)
+constexpr double kStdWideTolerance = 3e-11;      // largest seen: 1.3e-11 (n = 119, x = 980)
 
 TEST(BesselStd, DenseSweepOfTheHotRange) {
   constexpr int kTop = 40;
@@ -224,9 +225,8 @@ std::vector<double> random_arguments(std::size_t count, unsigned seed) {
 
 // J_{n-1} + J_{n+1} = (2n/x) J_n, measured against the size of the terms. The values come from
 // several methods (Hankel plus forward recurrence, Miller, and their junction at n ~ x), so a
-// misplaced order or a mismatched normalisation at a junction breaks it. Tolerance: a few
-// rounding errors of the largest term (measured 3.3e-16 x that term's size); the terms
-// themselves carry the errors measured above relative to the envelope, hence 1e-14.
+// misplaced order or a mismatched normalisation at a junction breaks it (by O(1)). The residual
+// is the values' own error relative to the envelope plus rounding: measured 5.1e-15.
 constexpr double kRecurrenceTolerance = 1e-14;
 
 TEST(BesselIdentities, ThreeTermRecurrence) {
@@ -309,8 +309,8 @@ TEST(BesselIdentities, NegativeOrdersAndArguments) {
 
 // The table evaluates arguments in vector groups with a shared start order; the single-argument
 // routine uses each argument's own. Both carry the errors above; they agree to a few ulps of the
-// envelope (measured 2.6e-15).
-constexpr double kTableConsistencyTolerance = 1e-14;
+// envelope (measured 1.7e-15).
+constexpr double kTableConsistencyTolerance = 5e-15;
 
 TEST(BesselTable, AgreesWithSingleArgumentRoutine) {
   std::vector<double> xs = random_arguments(1500, 4242);
@@ -370,6 +370,38 @@ TEST(BesselUnderflow, TinyValuesAreFiniteAndOrdered) {
   EXPECT_TRUE(kinerr::testing::RelativelyNear(j[150], std::cyl_bessel_j(150, 1.0), 1e-12));
   EXPECT_EQ(j[200], 0.0);
   EXPECT_EQ(j[1000], 0.0);
+}
+
+// The largest growth of the backward recurrence: the smallest argument it is used for (2^-13)
+// and a long order range, where f grows by up to 2^44 per two orders and must be rescaled often.
+// Reference: the power series (x/2)^n/n! (1 - (x/2)^2/(n+1)), exact to 1e-26 relative here,
+// evaluated in long double so that it does not underflow.
+TEST(BesselUnderflow, StrongGrowthOfTheBackwardRecurrence) {
+  constexpr int kTop = 256;
+  const std::vector<double> xs = {0x1p-13, 0x1.8p-13, 0x1p-12, 0x1p-13, 0x1p-11, 0x1p-13, 0x1p-13};
+  const BesselTable table(kTop, xs);
+  std::vector<double> row(kTop + 1);
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    bessel_j_orders(kTop, xs[i], row);
+    const long double half = 0.5L * xs[i];
+    long double term = 1.0L;  // (x/2)^n / n!
+    for (int n = 0; n <= kTop; ++n) {
+      if (n > 0) term *= half / n;
+      const double expected = static_cast<double>(term * (1.0L - half * half / (n + 1)));
+      ASSERT_TRUE(std::isfinite(table.at(i, n)) && std::isfinite(row[n])) << n;
+      if (expected < 1e-300) {  // subnormal or zero: no relative precision to check
+        EXPECT_LE(table.at(i, n), 1e-300);
+        EXPECT_LE(row[n], 1e-300);
+        continue;
+      }
+      EXPECT_TRUE(kinerr::testing::RelativelyNear(table.at(i, n), expected,
+                                                  kReferenceTolerance.at("small")))
+          << "table, x = " << xs[i] << ", n = " << n;
+      EXPECT_TRUE(
+          kinerr::testing::RelativelyNear(row[n], expected, kReferenceTolerance.at("small")))
+          << "bessel_j_orders, x = " << xs[i] << ", n = " << n;
+    }
+  }
 }
 
 TEST(BesselUnderflow, ExtremeArgumentsAndOrders) {
