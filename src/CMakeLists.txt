@@ -9,9 +9,11 @@ add_library(kinerr
   plot.cpp
   run.cpp
   se2_chain.cpp
+  se2_link_error.cpp
   se2_sampling.cpp
   se2_spectrum.cpp
   se2_synthesis.cpp
+  se2_tool_frame.cpp
 )
 add_library(kinerr::kinerr ALIAS kinerr)
 target_compile_features(kinerr PUBLIC cxx_std_20)

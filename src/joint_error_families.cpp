@@ -529,6 +529,9 @@ void add_pieces(const std::vector<Piece>& pieces, const std::function<double(dou
   double total = 0.0;
   for (const Piece& piece : pieces) {
     if (!(piece.b > piece.a)) continue;
+    const double lo = piece.a + shift, hi = piece.b + shift;
+    out.support_bound = std::max(out.support_bound,
+                                 lo >= -pi && hi <= pi ? std::max(std::abs(lo), std::abs(hi)) : pi);
     const double panel = std::min(max_panel, piece.scale);
     const double count = std::ceil((piece.b - piece.a) / panel);
     if (count * static_cast<double>(x.size()) +

@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "kinerr/errors.hpp"
+#include "kinerr/se2_link_error.hpp"
 #include "kinerr/se2_spectrum.hpp"
 
 namespace kinerr {
@@ -187,6 +188,8 @@ nlohmann::json SE2Chain::describe() const {
   for (const auto& link : links) {
     nlohmann::json l{{"length", link.length}, {"nominal_angle_rad", link.nominal_angle}};
     l["joint_error"] = link.joint_error ? link.joint_error->describe() : nlohmann::json("exact");
+    if (link.length_error) l["length_error"] = link.length_error->describe();
+    if (link.end_frame_error) l["end_frame_error"] = link.end_frame_error->describe();
     j["links"].push_back(l);
   }
   return j;
@@ -196,7 +199,7 @@ SE2Chain paper_chain(double sigma2, int link_count) {
   if (link_count < 1) throw InvalidInput("link_count", "must be at least 1");
   SE2Chain chain;
   auto joint = std::make_shared<WrappedNormal>(WrappedNormal::paper_eq9(sigma2));
-  for (int i = 0; i < link_count; ++i) chain.links.push_back({1.0, std::numbers::pi / 6.0, joint});
+  for (int i = 0; i < link_count; ++i) chain.links.push_back({1.0, std::numbers::pi / 6.0, joint, nullptr, nullptr});
   return chain;
 }
 
@@ -206,7 +209,12 @@ std::vector<SE2FactorPtr> factorize(const SE2Chain& chain) {
   if (!is_identity(chain.base)) factors.push_back(make_fixed_transform(chain.base));
   for (const auto& link : chain.links) {
     factors.push_back(make_joint_rotation(link.nominal_angle, link.joint_error));
-    if (link.length != 0.0) factors.push_back(make_fixed_transform(SE2::translation(link.length, 0.0)));
+    if (link.length_error)
+      factors.push_back(make_length_error_factor(link.length, link.length_error));
+    else if (link.length != 0.0)
+      factors.push_back(make_fixed_transform(SE2::translation(link.length, 0.0)));
+    if (link.end_frame_error)
+      for (auto& f : make_frame_error_factors(*link.end_frame_error)) factors.push_back(std::move(f));
   }
   if (!is_identity(chain.tool)) factors.push_back(make_fixed_transform(chain.tool));
   return factors;

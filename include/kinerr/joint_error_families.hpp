@@ -175,6 +175,9 @@ class EmpiricalAngleError final : public AngleErrorModel {
 struct AngleQuadrature {
   std::vector<double> nodes;
   std::vector<double> weights;
+  /// A bound on |e| over the support the rule covers (not just its nodes): pi if the support
+  /// wraps around +-pi.
+  double support_bound = 0.0;
   /// max_q |e_q|: every node lies in [-max_abs, max_abs].
   double max_abs() const;
 };

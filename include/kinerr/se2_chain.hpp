@@ -21,10 +21,17 @@
 
 namespace kinerr {
 
+class LengthErrorModel;    // se2_link_error.hpp
+struct FrameErrorSamples;  // se2_link_error.hpp
+
 struct SE2Link {
   double length = 1.0;         ///< L >= 0, in the chain's length unit
   double nominal_angle = 0.0;  ///< theta0, radians, relative to the previous link
   AngleErrorModelPtr joint_error;  ///< density of e = theta - theta0; null: an exact joint
+  /// Density of delta = L_actual - L; null: an exact length. The link is then T(L + delta).
+  std::shared_ptr<const LengthErrorModel> length_error;
+  /// Measured errors G of the link's end frame, applied after T(L + delta); null: none.
+  std::shared_ptr<const FrameErrorSamples> end_frame_error;
 };
 
 struct SE2Chain {
@@ -37,7 +44,8 @@ struct SE2Chain {
   void validate() const;
   /// Pose with every joint at its nominal angle.
   SE2 nominal_end_pose() const;
-  /// Pose for given joint errors e_i (one per link; exact joints ignore theirs).
+  /// Pose for given joint errors e_i (one per link; exact joints ignore theirs), with nominal
+  /// lengths and no end-frame errors (link errors are drawn only through factorize()).
   SE2 end_pose(std::span<const double> joint_errors) const;
   /// Sum of link lengths (the workspace radius of the position density when base/tool are
   /// identities).

@@ -1,0 +1,177 @@
+#include "kinerr/se2_tool_frame.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <numbers>
+
+#include "kinerr/errors.hpp"
+#include "kinerr/joint_error_families.hpp"
+#include "kinerr/se2_spectrum.hpp"
+
+namespace kinerr {
+
+namespace {
+
+using cd = std::complex<double>;
+constexpr double pi = std::numbers::pi;
+
+/// h^{-1} R(e) h for h = (t, alpha): x -> R(e) x + R(-alpha)(R(e) - I) t, written with
+/// cos e - 1 = -2 sin^2(e/2) so that small e loses no digits.
+SE2 conjugated_rotation(double tx, double ty, double alpha, double e) {
+  const double s = std::sin(e), h = std::sin(0.5 * e);
+  const double cm1 = -2.0 * h * h;
+  const double vx = cm1 * tx - s * ty, vy = s * tx + cm1 * ty;
+  const double ca = std::cos(alpha), sa = std::sin(alpha);
+  return {ca * vx + sa * vy, -sa * vx + ca * vy, e};
+}
+
+class ConjugatedRotation final : public TwistableFactor {
+ public:
+  ConjugatedRotation(const SE2& h, AngleErrorModelPtr model)
+      : tx_(h.x()), ty_(h.y()), alpha_(h.theta()), distance_(h.r()), model_(std::move(model)) {
+    // The support bound does not depend on the panel width.
+    support_ = angle_error_quadrature(*model_, pi / 4.0).support_bound;
+  }
+
+  SE2 nominal() const override { return SE2::identity(); }
+  SE2 sample(Rng& rng) const override { return element(model_->sample(rng)); }
+  bool deterministic() const override { return false; }
+  std::vector<WeightedPose> enumerate(int count) const override {
+    std::vector<WeightedPose> values;
+    for (int i = 0; i < count; ++i)
+      values.push_back({element(model_->quantile((i + 0.5) / count)), 1.0 / count});
+    return values;
+  }
+  void fourier_matrix(const SE2SpectrumPlan& plan, std::size_t k,
+                      Eigen::MatrixXcd& out) const override {
+    const auto rule = quadrature(plan, 0.0);
+    out = Eigen::MatrixXcd::Zero(plan.dimension(), plan.dimension());
+    for (std::size_t q = 0; q < rule->elements.size(); ++q)
+      out +=
+          rule->weights[q] * se2_iur(rule->elements[q], plan.node(k), plan.band_limit()).adjoint();
+  }
+  void apply_right_twisted(const SE2SpectrumPlan& plan, std::size_t first_node,
+                           Eigen::MatrixXcd& rows, double omega) const override {
+    const auto rule = quadrature(plan, omega);
+    std::vector<cd> w(rule->elements.size());
+    for (std::size_t q = 0; q < w.size(); ++q)
+      w[q] = rule->weights[q] * std::polar(1.0, omega * rule->elements[q].theta());
+    apply_weighted_elements(plan, first_node, rows, rule->elements, w);
+  }
+  cd twisted_orientation(double omega) const override {
+    // Integer frequencies: the model's own coefficients. Others: the quadrature, with panels that
+    // resolve e^{i omega e}.
+    if (omega == std::round(omega) && std::abs(omega) < 1e9)
+      return model_->fourier_coefficient(static_cast<int>(omega));
+    const AngleQuadrature q = angle_error_quadrature(*model_, 32.0 / (std::abs(omega) + 1.0));
+    cd sum = 0.0;
+    for (std::size_t i = 0; i < q.nodes.size(); ++i)
+      sum += q.weights[i] * std::polar(1.0, omega * q.nodes[i]);
+    return sum;
+  }
+  double max_abs_angle() const override { return support_; }
+  double max_radius() const override {
+    return 2.0 * distance_ * std::sin(0.5 * std::min(support_, pi));
+  }
+
+ private:
+  struct Rule {
+    std::vector<SE2> elements;
+    std::vector<double> weights;
+  };
+
+  SE2 element(double e) const { return conjugated_rotation(tx_, ty_, alpha_, e); }
+
+  /// The quadrature for the plan's resolution and |omega|, bucketed to powers of 2^(1/4) of the
+  /// highest frequency so that nearby twists share one rule. Cached; thread-safe.
+  std::shared_ptr<const Rule> quadrature(const SE2SpectrumPlan& plan, double omega) const {
+    const double frequency =
+        2.0 * plan.band_limit() + std::abs(omega) + plan.quadrature().pmax() * distance_ + 1.0;
+    const double bucket = std::exp2(std::ceil(4.0 * std::log2(frequency)) / 4.0);
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = rules_.find(bucket);
+    if (it != rules_.end()) return it->second;
+    const AngleQuadrature q = angle_error_quadrature(*model_, 32.0 / bucket);
+    auto rule = std::make_shared<Rule>();
+    for (std::size_t i = 0; i < q.nodes.size(); ++i) {
+      rule->elements.push_back(element(q.nodes[i]));
+      rule->weights.push_back(q.weights[i]);
+    }
+    return rules_.emplace(bucket, std::move(rule)).first->second;
+  }
+
+  double tx_, ty_, alpha_, distance_;
+  AngleErrorModelPtr model_;
+  double support_ = pi;
+  mutable std::mutex mutex_;
+  mutable std::map<double, std::shared_ptr<const Rule>> rules_;
+};
+
+/// One elementary factor of the chain: its nominal part and its error.
+struct Item {
+  SE2 nominal;
+  AngleErrorModelPtr joint;                  // eps = R(e)
+  LengthErrorModelPtr length;                // eps = T(delta)
+  const FrameErrorSamples* frame = nullptr;  // eps = G_s
+  AngleErrorModelPtr frame_angle;            // eps = R(eta), the frame samples' angle blur
+};
+
+}  // namespace
+
+SE2FactorPtr make_conjugated_rotation(const SE2& h, AngleErrorModelPtr model) {
+  if (!model) throw InvalidInput("joint_error", "needs a model");
+  return std::make_shared<ConjugatedRotation>(h, std::move(model));
+}
+
+ToolFrameFactors factorize_tool_frame(const SE2Chain& chain) {
+  chain.validate();
+  std::vector<Item> items;
+  items.push_back({chain.base, nullptr, nullptr, nullptr, nullptr});
+  for (const SE2Link& link : chain.links) {
+    items.push_back(
+        {SE2::rotation(link.nominal_angle), link.joint_error, nullptr, nullptr, nullptr});
+    items.push_back(
+        {SE2::translation(link.length, 0.0), nullptr, link.length_error, nullptr, nullptr});
+    if (link.end_frame_error) {
+      link.end_frame_error->validate();
+      items.push_back({SE2::identity(), nullptr, nullptr, link.end_frame_error.get(), nullptr});
+      if (link.end_frame_error->angle_smoothing > 0.0)
+        items.push_back({SE2::identity(), nullptr, nullptr, nullptr,
+                         std::make_shared<WrappedNormal>(
+                             WrappedNormal::standard(link.end_frame_error->angle_smoothing))});
+    }
+  }
+  items.push_back({chain.tool, nullptr, nullptr, nullptr, nullptr});
+
+  // suffix[i] = gbar_{i+1} ... gbar_K.
+  std::vector<SE2> suffix(items.size());
+  SE2 h = SE2::identity();
+  for (std::size_t i = items.size(); i-- > 0;) {
+    suffix[i] = h;
+    h = items[i].nominal * h;
+  }
+  ToolFrameFactors out;
+  out.nominal = h;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const Item& item = items[i];
+    const SE2& hi = suffix[i];
+    if (item.joint) out.factors.push_back(make_conjugated_rotation(hi, item.joint));
+    if (item.frame_angle) out.factors.push_back(make_conjugated_rotation(hi, item.frame_angle));
+    // h^{-1} T(delta, 0) h = T(R(-alpha) (delta, 0)): direction -alpha.
+    if (item.length) out.factors.push_back(make_length_error_factor(0.0, item.length, -hi.theta()));
+    if (item.frame) {
+      const SE2 inverse = hi.inverse();
+      std::vector<SE2> elements;
+      for (const SE2& g : item.frame->samples) elements.push_back(inverse * g * hi);
+      const auto count = elements.size();
+      out.factors.push_back(make_weighted_elements_factor(
+          std::move(elements), std::vector<double>(count, 1.0 / static_cast<double>(count)),
+          item.frame->position_smoothing, item.frame->source));
+    }
+  }
+  return out;
+}
+
+}  // namespace kinerr
