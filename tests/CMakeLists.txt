@@ -23,3 +23,12 @@ if(TARGET kinerr_cli)
     set_tests_properties(cli_${name} PROPERTIES TIMEOUT 900)
   endforeach()
 endif()
+
+# `cmake --install` into a temporary prefix, then a downstream project (tests/consume) that
+# find_package(kinerr)s it, links kinerr::kinerr and checks its own result.
+if(KINERR_INSTALL)
+  add_test(NAME install_and_consume
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consume/run_consume.sh ${CMAKE_COMMAND}
+                   ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(install_and_consume PROPERTIES TIMEOUT 600)
+endif()

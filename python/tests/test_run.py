@@ -1,0 +1,110 @@
+"""Configurations and runs through the bindings: what `kinerr run` does, from Python."""
+
+import json
+
+import numpy as np
+import pytest
+
+import kinerr
+
+CONFIG = """\
+name: three-link
+units: {length: cm, angle: deg}
+chain:
+  links:
+    - {length: 100, nominal_angle: 20, joint_error: {family: wrapped_normal, stddev: 25}}
+    - {length: 80, nominal_angle: 40, joint_error: {family: wrapped_normal, stddev: 35}}
+    - {length: 60, nominal_angle: -30, joint_error: {family: wrapped_normal, stddev: 30}}
+fourier:
+  band_limit: 16
+  p_grid: {rule: gauss_legendre, p_max: 1.0, panels: 40, order: 10}
+methods:
+  fourier: true
+  monte_carlo: {samples: 1000000, seed: 7}
+grids:
+  cartesian: {x: [-250, 250], y: [-250, 250], count: 48}
+  orientation: {count: 36}
+outputs: {npy: true, png: true, report: true}
+"""
+
+
+@pytest.fixture(scope="module")
+def result():
+    return kinerr.execute_run(kinerr.parse_run_config(CONFIG, "three-link.yaml"))
+
+
+def test_parsed_configuration():
+    config = kinerr.parse_run_config(CONFIG, "three-link.yaml")
+    assert config.name == "three-link" and config.source == "three-link.yaml"
+    assert config.chain.length_unit == "cm" and len(config.chain) == 3
+    assert config.chain.links[0].nominal_angle == pytest.approx(np.radians(20))
+    assert config.chain.links[1].joint_error.stddev == pytest.approx(np.radians(35))
+    assert config.fourier_spec.band_limit == 16
+    assert config.fourier_spec.quadrature.rule == "gauss_legendre"
+    assert config.brute_force is None and config.polar is None
+    assert config.monte_carlo.samples == 1000000 and config.monte_carlo.seed == 7
+    assert config.cartesian.x_count == 48
+    config.polar = kinerr.PolarGridSpec(r_max=250, r_count=20, phi_count=36)
+    config.fourier_spec.band_limit = 12  # non-optional members are references
+    assert config.polar.r_count == 20 and config.fourier_spec.band_limit == 12
+    grids = kinerr.make_grids(config)
+    assert sorted(grids) == ["cartesian", "orientation", "polar"]
+    assert grids["polar"].shape == (20, 36)
+
+
+def test_run_densities(result):
+    assert sorted(result.densities) == ["fourier", "monte_carlo"]
+    fourier = result.density("fourier", "cartesian")
+    assert fourier.values.shape == (48, 48) and fourier.axes[0].unit == "cm"
+    assert fourier.parameters["band_limit"] == 16
+    assert result.densities["fourier"]["cartesian"].values.base is not None  # a view, no copy
+    mc = result.density("monte_carlo", "cartesian")
+    # The same arm, grid and budget as tests/cli/test_cli.sh: mass within 0.01, L1 to Monte Carlo
+    # within the expected L1 of the sampling noise, sqrt(2/pi) sum_i sqrt(q_i (1 - q_i) / N),
+    # plus 0.07 for point values against cell averages on 10.4 cm cells (measured 0.055 there).
+    assert kinerr.total_mass(fourier) == pytest.approx(1.0, abs=0.01)
+    q = mc.values * mc.cell_measures()
+    noise = np.sqrt(2 / np.pi) * np.sqrt(q * (1 - q) / 1_000_000).sum()
+    assert kinerr.l1_distance(fourier, mc) < noise + 0.07
+    report = kinerr.compare_methods(result)
+    assert report["cartesian"]["methods"]["fourier"]["total_mass"] == kinerr.total_mass(fourier)
+    assert report["cartesian"]["distances"][0]["l1"] == kinerr.l1_distance(fourier, mc)
+    assert "grid cartesian" in kinerr.format_summary(result)
+    assert set(result.seconds) == {"fourier", "monte_carlo"}
+    with pytest.raises(KeyError):
+        result.density("brute_force", "cartesian")
+
+
+def test_write_run_outputs(result, tmp_path):
+    kinerr.write_run_outputs(result, tmp_path)
+    stored = np.load(tmp_path / "three-link-fourier-cartesian.npy")
+    np.testing.assert_array_equal(stored, result.density("fourier", "cartesian").values)
+    sidecar = json.loads((tmp_path / "three-link-fourier-cartesian.json").read_text())
+    assert [a["name"] for a in sidecar["axes"]] == ["x", "y"]
+    assert (tmp_path / "three-link-position.png").read_bytes()[:4] == b"\x89PNG"
+    assert json.loads((tmp_path / "three-link-report.json").read_text())["run"] == "three-link"
+    with pytest.raises(kinerr.OutputError):
+        kinerr.write_run_outputs(result, tmp_path / "three-link-report.json")
+
+
+def test_paper_run_config_and_files(source_dir):
+    paper = kinerr.paper_run_config(0.1)
+    assert paper.fourier_spec.band_limit == 10 and len(paper.fourier_spec.quadrature) == 300
+    assert paper.brute_force.samples_per_factor == 60 and paper.monte_carlo.samples == 10_000_000
+    example = kinerr.load_run_config(source_dir / "examples" / "paper-figure2.yaml")
+    assert example.chain.describe() == paper.chain.describe()
+    with pytest.raises(kinerr.ConfigError) as raised:
+        kinerr.load_run_config(source_dir / "no-such-file.yaml")
+    assert str(raised.value).endswith("no-such-file.yaml: cannot read the file")
+
+
+def test_config_errors_name_the_field():
+    cases = {
+        "chain: {links: []}\ngrids: {orientation: {count: 8}}\n": "chain.links",
+        CONFIG.replace("stddev: 25}", "stddev: -25}"): "chain.links[0].joint_error.stddev",
+        CONFIG.replace("band_limit: 16", "band_limit: 1000"): "fourier.band_limit",
+    }
+    for text, field in cases.items():
+        with pytest.raises(kinerr.ConfigError) as raised:
+            kinerr.parse_run_config(text, "arm.yaml")
+        assert str(raised.value).startswith(f"arm.yaml: {field}"), str(raised.value)
