@@ -25,6 +25,7 @@ endif()
 option(KINERR_BUILD_PYTHON "Build the Python module (needs pybind11 and Python 3 with NumPy)"
        ${KINERR_PYTHON_DEFAULT})
 option(KINERR_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(KINERR_ENABLE_OPENMP "Run the Fourier stages (p-nodes, grid syntheses) on all cores with OpenMP" ON)
 option(KINERR_INSTALL "Generate the install target" ${KINERR_IS_TOP_LEVEL})
 
 if(KINERR_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

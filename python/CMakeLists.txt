@@ -9,6 +9,7 @@ set(KINERR_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/kinerr)
 pybind11_add_module(_core MODULE NO_EXTRAS
   src/module.cpp
   src/errors.cpp
+  src/families.cpp
   src/se2.cpp
   src/grid.cpp
   src/fourier.cpp

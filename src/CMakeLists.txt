@@ -6,16 +6,25 @@ add_library(kinerr
   io.cpp
   joint_error.cpp
   joint_error_families.cpp
+  parallel.cpp
   plot.cpp
   run.cpp
   se2_chain.cpp
+  se2_gaussian.cpp
   se2_link_error.cpp
+  se2_resolution.cpp
   se2_sampling.cpp
   se2_spectrum.cpp
   se2_synthesis.cpp
   se2_tool_frame.cpp
 )
 add_library(kinerr::kinerr ALIAS kinerr)
+if(KINERR_ENABLE_OPENMP)
+  find_package(OpenMP REQUIRED)
+  target_link_libraries(kinerr PRIVATE OpenMP::OpenMP_CXX)
+  # Eigen must not split its own products across threads: results would depend on the count.
+  target_compile_definitions(kinerr PRIVATE EIGEN_DONT_PARALLELIZE)
+endif()
 target_compile_features(kinerr PUBLIC cxx_std_20)
 set_target_properties(kinerr PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(kinerr PUBLIC

@@ -1,9 +1,14 @@
 #include "kinerr/se2_chain.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <initializer_list>
+#include <ios>
 #include <numbers>
+#include <sstream>
 
 #include "kinerr/errors.hpp"
+#include "kinerr/se2_gaussian.hpp"
 #include "kinerr/se2_link_error.hpp"
 #include "kinerr/se2_spectrum.hpp"
 
@@ -14,6 +19,14 @@ namespace {
 using cd = std::complex<double>;
 
 bool is_identity(const SE2& g) { return g.x() == 0.0 && g.y() == 0.0 && g.theta() == 0.0; }
+
+/// Exact text of doubles (hexfloat), for identity keys.
+std::string exact_text(std::initializer_list<double> values) {
+  std::ostringstream out;
+  out << std::hexfloat;
+  for (double v : values) out << v << ';';
+  return out.str();
+}
 
 /// R(theta0 + e), e ~ model. F(p) = diag(exp(i n theta0) c_n), independent of p.
 class JointRotation final : public SE2Factor {
@@ -42,12 +55,35 @@ class JointRotation final : public SE2Factor {
     for (int n = -m; n <= m; ++n) out(n + m, n + m) = orientation_coefficient(n);
   }
   void apply_right(const SE2SpectrumPlan& plan, Eigen::MatrixXcd& rows) const override {
+    apply_right_nodes(plan, 0, rows);
+  }
+  void apply_right_nodes(const SE2SpectrumPlan& plan, std::size_t, Eigen::MatrixXcd& rows) const override {
     const int m = plan.band_limit();
     for (int n = -m; n <= m; ++n) rows.col(n + m) *= orientation_coefficient(n);
   }
+  double row_cost(const SE2SpectrumPlan& plan) const override { return 2.0 * plan.dimension(); }
   cd orientation_coefficient(int n) const override {
     const cd shift = std::polar(1.0, n * nominal_angle_);
     return model_ ? shift * model_->fourier_coefficient(n) : shift;
+  }
+  std::string identity_key() const override {
+    // describe() names the family and parameters; three coefficients guard against a model
+    // whose description leaves a parameter out.
+    if (!model_) return "joint;" + exact_text({nominal_angle_}) + "exact";
+    const cd c1 = model_->fourier_coefficient(1), c2 = model_->fourier_coefficient(2),
+             c3 = model_->fourier_coefficient(3);
+    return "joint;" + exact_text({nominal_angle_, c1.real(), c1.imag(), c2.real(), c2.imag(),
+                                  c3.real(), c3.imag()}) +
+           model_->describe().dump();
+  }
+  TranslationMoments translation_moments() const override { return {}; }  // t = 0
+  ExpCoordinateMoments exp_coordinate_moments() const override {
+    ExpCoordinateMoments out;  // xi = (0, 0, e)
+    if (!model_) return out;
+    const AngleErrorMoments e = angle_error_moments(*model_);
+    out.mean(2) = e.mean;
+    out.covariance(2, 2) = e.variance;
+    return out;
   }
 
  private:
@@ -82,40 +118,86 @@ class FixedTransform final : public SE2Factor {
   }
 
   void apply_right(const SE2SpectrumPlan& plan, Eigen::MatrixXcd& rows) const override {
+    apply_right_nodes(plan, 0, rows);
+  }
+
+  void apply_right_nodes(const SE2SpectrumPlan& plan, std::size_t first_node,
+                         Eigen::MatrixXcd& rows) const override {
     // entry(m, n) = (-i)^(m-n) e^{-i (m-n) phi} e^{i m theta} J_{m-n}(p r)
     //             = beta_m J_{m-n}(p r) alpha^{-n},  alpha = -i e^{-i phi},  beta_m = alpha^m e^{i m theta},
     // so v F = ((v .* beta) J_toeplitz) .* alpha^{-n}: a real Toeplitz product per node between
-    // two diagonal scalings, done column by column over all nodes at once.
+    // two diagonal scalings, done column by column over the block's nodes at once. Two bands
+    // keep it short: orders |m - n| beyond the block's translation bandwidth have
+    // |J_{m-n}(p_k r)| < kNegligibleBessel, and columns m whose entries are all below
+    // kNegligibleRowEntry are dropped (rows are bounded by 1 in modulus, so either changes an
+    // entry by about 1e-18 at most).
     const int band = plan.band_limit();
-    const Eigen::MatrixXd& bessel = plan.translation_bessel_signed(r_);  // column j + 2M: J_j
-    const auto nodes = rows.rows();
-    const cd alpha = cd(0.0, -1.0) * std::polar(1.0, -phi_);
-    Eigen::MatrixXd re(nodes, rows.cols()), im(nodes, rows.cols());
-    std::vector<bool> nonzero(static_cast<std::size_t>(rows.cols()));
-    for (int m = -band; m <= band; ++m) {
-      const cd beta = std::pow(alpha, m) * std::polar(1.0, m * h_.theta());
-      const auto c = m + band;
-      nonzero[static_cast<std::size_t>(c)] = !rows.col(c).isZero(0.0);
-      if (!nonzero[static_cast<std::size_t>(c)]) continue;
-      const Eigen::VectorXcd scaled = rows.col(c) * beta;
-      re.col(c) = scaled.real();
-      im.col(c) = scaled.imag();
-    }
-    Eigen::VectorXd sum_re(nodes), sum_im(nodes);
-    for (int n = -band; n <= band; ++n) {
-      sum_re.setZero();
-      sum_im.setZero();
-      for (int m = -band; m <= band; ++m) {
-        const auto c = m + band;
-        if (!nonzero[static_cast<std::size_t>(c)]) continue;
-        const auto j = bessel.col(m - n + 2 * band).array();
-        sum_re.array() += re.col(c).array() * j;
-        sum_im.array() += im.col(c).array() * j;
+    const auto d = static_cast<int>(rows.cols());
+    const auto nodes = static_cast<std::size_t>(rows.rows());
+    std::vector<char> live(static_cast<std::size_t>(d), 0);
+    int lo = d, hi = -1;
+    for (int c = 0; c < d; ++c)
+      if (rows.col(c).cwiseAbs2().maxCoeff() >= kNegligibleRowEntry * kNegligibleRowEntry) {
+        live[static_cast<std::size_t>(c)] = 1;
+        lo = std::min(lo, c);
+        hi = std::max(hi, c);
       }
-      const cd scale = std::pow(alpha, -n);
-      rows.col(n + band) = (sum_re.cast<cd>() + cd(0.0, 1.0) * sum_im.cast<cd>()) * scale;
+    if (hi < 0) {
+      rows.setZero();
+      return;
+    }
+    const int width = plan.translation_bandwidth(r_, first_node, nodes);
+    const Eigen::MatrixXd& bessel = plan.translation_bessel_signed(r_);  // column j + 2M: J_j
+    const auto stride = static_cast<std::size_t>(bessel.rows());
+    const double* bessel_block = bessel.data() + first_node;
+    const cd alpha = cd(0.0, -1.0) * std::polar(1.0, -phi_);
+    std::vector<double> re(static_cast<std::size_t>(d) * nodes), im(re.size());
+    for (int c = lo; c <= hi; ++c) {
+      if (!live[static_cast<std::size_t>(c)]) continue;
+      const int m = c - band;
+      const cd beta = std::pow(alpha, m) * std::polar(1.0, m * h_.theta());
+      double* r_col = re.data() + static_cast<std::size_t>(c) * nodes;
+      double* i_col = im.data() + static_cast<std::size_t>(c) * nodes;
+      for (std::size_t i = 0; i < nodes; ++i) {
+        const cd v = rows(static_cast<Eigen::Index>(i), c) * beta;
+        r_col[i] = v.real();
+        i_col[i] = v.imag();
+      }
+    }
+    const int out_lo = std::max(0, lo - width), out_hi = std::min(d - 1, hi + width);
+    rows.leftCols(out_lo).setZero();
+    rows.rightCols(d - 1 - out_hi).setZero();
+    std::vector<double> sum_re(nodes), sum_im(nodes);
+    for (int c_out = out_lo; c_out <= out_hi; ++c_out) {
+      std::fill(sum_re.begin(), sum_re.end(), 0.0);
+      std::fill(sum_im.begin(), sum_im.end(), 0.0);
+      for (int c = std::max(lo, c_out - width); c <= std::min(hi, c_out + width); ++c) {
+        if (!live[static_cast<std::size_t>(c)]) continue;
+        const double* j = bessel_block + static_cast<std::size_t>(c - c_out + 2 * band) * stride;
+        const double* r_col = re.data() + static_cast<std::size_t>(c) * nodes;
+        const double* i_col = im.data() + static_cast<std::size_t>(c) * nodes;
+        for (std::size_t i = 0; i < nodes; ++i) {
+          sum_re[i] += r_col[i] * j[i];
+          sum_im[i] += i_col[i] * j[i];
+        }
+      }
+      const cd scale = std::pow(alpha, -(c_out - band));
+      for (std::size_t i = 0; i < nodes; ++i)
+        rows(static_cast<Eigen::Index>(i), c_out) = cd(sum_re[i], sum_im[i]) * scale;
     }
   }
+  double row_cost(const SE2SpectrumPlan& plan) const override {
+    const double d = plan.dimension();
+    return d * (2.0 * (2.0 * plan.translation_bandwidth(r_) + 1.0) + 12.0);
+  }
+  std::string identity_key() const override {
+    return "fixed;" + exact_text({h_.x(), h_.y(), h_.theta()});
+  }
+  TranslationMoments translation_moments() const override {
+    const cd t(h_.x(), h_.y()), turn = std::polar(1.0, h_.theta());
+    return {t, std::norm(t), t * t, std::conj(t) * turn, t * turn, std::abs(t)};
+  }
+  ExpCoordinateMoments exp_coordinate_moments() const override { return {}; }
   cd orientation_coefficient(int n) const override { return std::polar(1.0, n * h_.theta()); }
 
  private:
@@ -128,6 +210,21 @@ void require_finite(double value, const std::string& field) {
 }
 
 }  // namespace
+
+void SE2Factor::apply_right_nodes(const SE2SpectrumPlan& plan, std::size_t first_node,
+                                  Eigen::MatrixXcd& rows) const {
+  Eigen::MatrixXcd f;
+  for (Eigen::Index i = 0; i < rows.rows(); ++i) {
+    fourier_matrix(plan, first_node + static_cast<std::size_t>(i), f);
+    const Eigen::RowVectorXcd row = rows.row(i) * f;
+    rows.row(i) = row;
+  }
+}
+
+double SE2Factor::row_cost(const SE2SpectrumPlan& plan) const {
+  const double d = plan.dimension();
+  return 4.0 * d * d;
+}
 
 SE2FactorPtr make_joint_rotation(double nominal_angle, AngleErrorModelPtr model) {
   require_finite(nominal_angle, "nominal_angle");

@@ -1,9 +1,15 @@
 #include "kinerr/se2_spectrum.hpp"
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
+#include <unordered_map>
 
 #include "kinerr/errors.hpp"
+#include "kinerr/parallel.hpp"
+#include "parallel_for.hpp"
 
 namespace kinerr {
 
@@ -151,8 +157,34 @@ const SE2SpectrumPlan::TranslationTables& SE2SpectrumPlan::translation_tables(do
   for (std::size_t k = 0; k < node_count(); ++k)
     for (int j = -width; j <= width; ++j)
       tables->signed_orders(static_cast<Eigen::Index>(k), j + width) = tables->by_node.signed_order(k, j);
+  tables->node_bandwidth.assign(node_count(), 0);
+  for (std::size_t k = 0; k < node_count(); ++k) {
+    for (int j = width; j > 0; --j)
+      if (std::abs(tables->by_node.at(k, j)) >= kNegligibleBessel) {
+        tables->node_bandwidth[k] = j;
+        break;
+      }
+    tables->bandwidth = std::max(tables->bandwidth, tables->node_bandwidth[k]);
+  }
   return *translation_cache_.emplace(r, std::move(tables)).first->second;
 }
+
+int SE2SpectrumPlan::translation_bandwidth(double r) const { return translation_tables(r).bandwidth; }
+
+int SE2SpectrumPlan::translation_bandwidth(double r, std::size_t first_node, std::size_t count) const {
+  const auto& widths = translation_tables(r).node_bandwidth;
+  if (first_node + count > widths.size()) throw InvalidInput("nodes", "range exceeds the plan's nodes");
+  int width = 0;
+  for (std::size_t k = first_node; k < first_node + count; ++k) width = std::max(width, widths[k]);
+  return width;
+}
+
+void SE2SpectrumPlan::set_threads(int threads) {
+  if (threads < 0) throw InvalidInput("threads", "must be >= 0 (0: all cores)");
+  threads_ = threads;
+}
+
+int SE2SpectrumPlan::threads() const { return resolve_threads(threads_); }
 
 const BesselTable& SE2SpectrumPlan::translation_bessel(double r) const {
   return translation_tables(r).by_node;
@@ -162,29 +194,149 @@ const Eigen::MatrixXd& SE2SpectrumPlan::translation_bessel_signed(double r) cons
   return translation_tables(r).signed_orders;
 }
 
+std::vector<FactorRun> find_factor_runs(std::span<const SE2FactorPtr> factors) {
+  // Factors as small integers, equal for equal keys; a factor without a key equals only itself.
+  std::vector<std::size_t> id(factors.size());
+  std::unordered_map<std::string, std::size_t> classes;
+  for (std::size_t i = 0; i < factors.size(); ++i) {
+    if (!factors[i]) throw InvalidInput("factors[" + std::to_string(i) + "]", "is null");
+    std::string key = factors[i]->identity_key();
+    if (key.empty())  // '\n' cannot start a non-empty key of the built-in factors
+      key = std::string(1, '\n').append(std::to_string(reinterpret_cast<std::uintptr_t>(factors[i].get())));
+    id[i] = classes.emplace(std::move(key), classes.size()).first->second;
+  }
+  std::vector<FactorRun> runs;
+  std::size_t i = 0;
+  while (i < factors.size()) {
+    FactorRun best{i, 1, 1};
+    const std::size_t left = factors.size() - i;
+    for (std::size_t period = 1; period <= std::min(kMaxRunPeriod, left / 2); ++period) {
+      std::size_t same = 0;  // factors after the first block that continue the pattern
+      while (period + same < left && id[i + period + same] == id[i + same % period]) ++same;
+      const std::size_t repeats = 1 + same / period;
+      if (repeats >= 2 && repeats * period > best.repeats * best.period) best = {i, period, repeats};
+    }
+    runs.push_back(best);
+    i += best.period * best.repeats;
+  }
+  return runs;
+}
+
+namespace {
+
+/// Nodes per block of position_row(): fixed, so the work split never depends on the thread count.
+constexpr std::size_t kNodeBlock = 32;
+/// Eigen's complex matrix products run this many times faster per multiply-add than the
+/// column-wise row products (measured, bench_long_chains), which the cost model accounts for.
+constexpr double kMatrixProductSpeedup = 2.0;
+
+/// B = F_{begin+period-1} ... F_begin at node k.
+Eigen::MatrixXcd block_matrix(const SE2SpectrumPlan& plan, std::span<const SE2FactorPtr> factors,
+                              const FactorRun& run, std::size_t k) {
+  Eigen::MatrixXcd block, factor;
+  factors[run.begin]->fourier_matrix(plan, k, block);
+  for (std::size_t j = 1; j < run.period; ++j) {
+    factors[run.begin + j]->fourier_matrix(plan, k, factor);
+    block = (factor * block).eval();
+  }
+  return block;
+}
+
+/// True if repeated squaring of the block matrix is cheaper than the run's row products.
+bool row_power_is_cheaper(const SE2SpectrumPlan& plan, std::span<const SE2FactorPtr> factors,
+                          const FactorRun& run) {
+  if (run.repeats < 2) return false;
+  double row_cost = 0.0;
+  for (std::size_t j = 0; j < run.period; ++j) row_cost += factors[run.begin + j]->row_cost(plan);
+  row_cost *= static_cast<double>(run.repeats);
+  const double d = plan.dimension();
+  const auto k = static_cast<unsigned long long>(run.repeats);
+  const double products = static_cast<double>(run.period - 1) + static_cast<double>(std::bit_width(k) - 1);
+  const double power_cost =
+      (4.0 * d * d * d * products + 4.0 * d * d * static_cast<double>(std::popcount(k))) /
+      kMatrixProductSpeedup;
+  return power_cost < row_cost;
+}
+
+}  // namespace
+
 Eigen::MatrixXcd SE2SpectrumPlan::position_row(std::span<const SE2FactorPtr> factors) const {
   // e_0^T F_K ... F_1 at every node: start from e_0 and multiply from the tip factor down to the
-  // base factor.
-  Eigen::MatrixXcd rows = Eigen::MatrixXcd::Zero(static_cast<Eigen::Index>(node_count()), dimension());
-  rows.col(band_limit_).setOnes();
-  for (auto it = factors.rbegin(); it != factors.rend(); ++it) (*it)->apply_right(*this, rows);
-  return rows;
+  // base factor, run by run.
+  const auto runs = find_factor_runs(factors);
+  std::vector<bool> power(runs.size());
+  for (std::size_t r = 0; r < runs.size(); ++r)
+    power[r] = runs[r].repeats >= 2 &&
+               (run_power_policy_ == RunPowerPolicy::matrix_powers ||
+                (run_power_policy_ == RunPowerPolicy::automatic && row_power_is_cheaper(*this, factors, runs[r])));
+  const std::size_t nodes = node_count();
+  const int d = dimension();
+  Eigen::MatrixXcd out(static_cast<Eigen::Index>(nodes), d);
+  const std::size_t blocks = (nodes + kNodeBlock - 1) / kNodeBlock;
+  auto process_block = [&](std::size_t b) {
+    const std::size_t first = b * kNodeBlock, count = std::min(kNodeBlock, nodes - first);
+    Eigen::MatrixXcd rows = Eigen::MatrixXcd::Zero(static_cast<Eigen::Index>(count), d);
+    rows.col(band_limit_).setOnes();
+    for (std::size_t r = runs.size(); r-- > 0;) {
+      const FactorRun& run = runs[r];
+      if (power[r]) {
+        // v B^k by repeated squaring: v <- v B^(2^j) for each set bit j of k.
+        for (std::size_t i = 0; i < count; ++i) {
+          Eigen::MatrixXcd square = block_matrix(*this, factors, run, first + i);
+          Eigen::RowVectorXcd v = rows.row(static_cast<Eigen::Index>(i));
+          for (std::size_t k = run.repeats;;) {
+            if (k & 1U) v = (v * square).eval();
+            k >>= 1U;
+            if (k == 0) break;
+            square = (square * square).eval();
+          }
+          rows.row(static_cast<Eigen::Index>(i)) = v;
+        }
+        continue;
+      }
+      for (std::size_t repeat = 0; repeat < run.repeats; ++repeat)
+        for (std::size_t j = run.period; j-- > 0;) factors[run.begin + j]->apply_right_nodes(*this, first, rows);
+    }
+    out.middleRows(static_cast<Eigen::Index>(first), static_cast<Eigen::Index>(count)) = rows;
+  };
+  if (blocks == 0) return out;
+  process_block(0);  // alone first: fills the lazily built caches before threads share them
+  detail::parallel_for(blocks - 1, threads(), [&](std::size_t b) { process_block(b + 1); });
+  return out;
 }
 
 std::vector<Eigen::MatrixXcd> SE2SpectrumPlan::full_spectrum(
     std::span<const SE2FactorPtr> factors) const {
+  const auto runs = find_factor_runs(factors);
   const int d = dimension();
   std::vector<Eigen::MatrixXcd> spectrum(node_count());
-  Eigen::MatrixXcd factor_matrix;
-  for (std::size_t k = 0; k < node_count(); ++k) {
+  auto process_node = [&](std::size_t k) {
     Eigen::MatrixXcd product = Eigen::MatrixXcd::Identity(d, d);
-    for (const auto& factor : factors) {
-      // F_j ... F_1 <- F_j (F_{j-1} ... F_1), base first.
-      factor->fourier_matrix(*this, k, factor_matrix);
-      product = factor_matrix * product;
+    for (const FactorRun& run : runs) {
+      if (run.repeats >= 2 && run_power_policy_ != RunPowerPolicy::row_products) {
+        // B^k (F_{j-1} ... F_1) by repeated squaring of the block matrix B.
+        Eigen::MatrixXcd square = block_matrix(*this, factors, run, k);
+        for (std::size_t n = run.repeats;;) {
+          if (n & 1U) product = (square * product).eval();
+          n >>= 1U;
+          if (n == 0) break;
+          square = (square * square).eval();
+        }
+        continue;
+      }
+      Eigen::MatrixXcd factor_matrix;
+      for (std::size_t repeat = 0; repeat < run.repeats; ++repeat)
+        for (std::size_t j = 0; j < run.period; ++j) {
+          // F_j ... F_1 <- F_j (F_{j-1} ... F_1), base first.
+          factors[run.begin + j]->fourier_matrix(*this, k, factor_matrix);
+          product = (factor_matrix * product).eval();
+        }
     }
     spectrum[k] = std::move(product);
-  }
+  };
+  if (spectrum.empty()) return spectrum;
+  process_node(0);  // alone first: fills the lazily built caches before threads share them
+  detail::parallel_for(spectrum.size() - 1, threads(), [&](std::size_t k) { process_node(k + 1); });
   return spectrum;
 }
 

@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "kinerr/errors.hpp"
+#include "parallel_for.hpp"
 
 namespace kinerr {
 
@@ -44,7 +45,10 @@ std::vector<double> equispaced_barycentric_weights(int q) {
 
 // ---------------------------------------------------------------------------------------------
 SE2PolarSynthesis::SE2PolarSynthesis(const SE2SpectrumPlan& plan, const GridDensity& polar_grid)
-    : template_(polar_grid), band_limit_(plan.band_limit()), node_count_(plan.node_count()) {
+    : template_(polar_grid),
+      band_limit_(plan.band_limit()),
+      node_count_(plan.node_count()),
+      threads_(plan.threads()) {
   if (polar_grid.kind != GridKind::polar_rphi || polar_grid.axes.size() != 2)
     throw InvalidInput("grid", "the polar synthesis needs a polar_rphi grid");
   const Axis& r_axis = polar_grid.axes[0];
@@ -89,12 +93,14 @@ GridDensity SE2PolarSynthesis::execute(const Eigen::MatrixXcd& position_row) con
     }
   // a_n(r_j) = i^(-n) (-1)^n sum_k w(k, n) J_n(p_k r_j)   (J_{-n} = (-1)^n J_n), laid out as the
   // real coefficient matrix [Re a_0, Re a_1..a_M, Im a_1..a_M] per radius.
-  Eigen::MatrixXd coefficients(r_count, 2 * band_limit_ + 1);
-  std::vector<double> acc_re(width), acc_im(width);
-  for (Eigen::Index j = 0; j < r_count; ++j) {
-    std::fill(acc_re.begin(), acc_re.end(), 0.0);
-    std::fill(acc_im.begin(), acc_im.end(), 0.0);
-    const double* bessel = radial_.data() + static_cast<std::size_t>(j) * node_count_ * width;
+  GridDensity out = template_;
+  out.values.resize(out.size());
+  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> values(
+      out.values.data(), r_count, angular_.cols());
+  detail::parallel_for(static_cast<std::size_t>(r_count), threads_, [&](std::size_t jj) {
+    const auto j = static_cast<Eigen::Index>(jj);
+    std::vector<double> acc_re(width, 0.0), acc_im(width, 0.0);
+    const double* bessel = radial_.data() + jj * node_count_ * width;
     for (std::size_t k = 0; k < node_count_; ++k) {
       const double* b = bessel + k * width;
       const double* wr = w_re.data() + k * width;
@@ -104,17 +110,14 @@ GridDensity SE2PolarSynthesis::execute(const Eigen::MatrixXcd& position_row) con
         acc_im[n] += b[n] * wi[n];
       }
     }
+    Eigen::RowVectorXd coefficients(2 * band_limit_ + 1);
     for (int n = 0; n <= band_limit_; ++n) {
       const cd a = i_power(-n) * parity(n) * cd(acc_re[static_cast<std::size_t>(n)], acc_im[static_cast<std::size_t>(n)]);
-      coefficients(j, n) = a.real();
-      if (n > 0) coefficients(j, band_limit_ + n) = a.imag();
+      coefficients(n) = a.real();
+      if (n > 0) coefficients(band_limit_ + n) = a.imag();
     }
-  }
-  GridDensity out = template_;
-  out.values.resize(out.size());
-  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> values(
-      out.values.data(), r_count, angular_.cols());
-  values.noalias() = coefficients * angular_;
+    values.row(j).noalias() = coefficients * angular_;
+  });
   out.method = "fourier";
   out.sampling = "point values";
   return out;
@@ -123,7 +126,7 @@ GridDensity SE2PolarSynthesis::execute(const Eigen::MatrixXcd& position_row) con
 // ---------------------------------------------------------------------------------------------
 SE2RadialTable::SE2RadialTable(const RadialQuadrature& quadrature,
                                const Eigen::MatrixXcd& coefficients, std::vector<int> orders,
-                               double r_max)
+                               double r_max, int threads)
     : nodes_(quadrature.nodes),
       weights_(quadrature.weights),
       coefficients_(coefficients),
@@ -140,10 +143,10 @@ SE2RadialTable::SE2RadialTable(const RadialQuadrature& quadrature,
   count_ = static_cast<std::size_t>(std::ceil(r_max / step_)) + 2 * margin_ + 1;
   const std::size_t cols = orders_.size();
   table_.resize(count_ * cols);
-  for (std::size_t j = 0; j < count_; ++j) {
+  detail::parallel_for(count_, threads, [&](std::size_t j) {
     const double r = (static_cast<double>(j) - static_cast<double>(margin_)) * step_;
     direct(r, table_.data() + j * cols);
-  }
+  });
 }
 
 void SE2RadialTable::direct(double r, std::complex<double>* out) const {
@@ -211,8 +214,9 @@ std::vector<int> position_orders(int band) {
 SE2PositionDensity::SE2PositionDensity(const SE2SpectrumPlan& plan,
                                        const Eigen::MatrixXcd& position_row, double r_max)
     : band_limit_(plan.band_limit()),
+      threads_(plan.threads()),
       table_(plan.quadrature(), position_coefficients(plan, position_row),
-             position_orders(plan.band_limit()), r_max) {}
+             position_orders(plan.band_limit()), r_max, plan.threads()) {}
 
 double SE2PositionDensity::synthesize(const std::complex<double>* a, double phi) const {
   double sum = a[0].real();
@@ -244,13 +248,14 @@ GridDensity SE2PositionDensity::on_grid(const GridDensity& cartesian_grid) const
   GridDensity out = cartesian_grid;
   out.allocate();
   const Axis &x_axis = out.axes[0], &y_axis = out.axes[1];
-  std::vector<cd> a(static_cast<std::size_t>(band_limit_) + 1);
-  for (std::size_t i = 0; i < x_axis.count; ++i)
+  detail::parallel_for(x_axis.count, threads_, [&](std::size_t i) {
+    std::vector<cd> a(static_cast<std::size_t>(band_limit_) + 1);
     for (std::size_t j = 0; j < y_axis.count; ++j) {
       const double x = x_axis.value(i), y = y_axis.value(j);
       table_.evaluate(std::hypot(x, y), a.data());
       out.values[i * y_axis.count + j] = synthesize(a.data(), std::atan2(y, x));
     }
+  });
   out.method = "fourier";
   out.sampling = "point values";
   return out;
@@ -303,16 +308,17 @@ GridDensity full_density(const SE2SpectrumPlan& plan, std::span<const Eigen::Mat
   double r_max = 0.0;
   for (double x : {x_axis.value(0), x_axis.value(x_axis.count - 1)})
     for (double y : {y_axis.value(0), y_axis.value(y_axis.count - 1)}) r_max = std::max(r_max, std::hypot(x, y));
-  const SE2RadialTable table(plan.quadrature(), coefficients, orders, std::max(r_max, 1e-12));
+  const SE2RadialTable table(plan.quadrature(), coefficients, orders, std::max(r_max, 1e-12),
+                             plan.threads());
 
   // rho = (1/4pi^2) Re sum_m e^{-i m theta} H_m,  H_m = sum_n e^{-i (n-m) phi} G_mn(r).
   Eigen::MatrixXcd theta_phase(static_cast<Eigen::Index>(t_axis.count), d);
   for (std::size_t l = 0; l < t_axis.count; ++l)
     for (int m = -band; m <= band; ++m)
       theta_phase(static_cast<Eigen::Index>(l), m + band) = std::polar(1.0, -m * t_axis.value(l));
-  std::vector<cd> g(static_cast<std::size_t>(d * d)), phi_phase(static_cast<std::size_t>(2 * d - 1));
-  Eigen::VectorXcd h(d);
-  for (std::size_t i = 0; i < x_axis.count; ++i)
+  detail::parallel_for(x_axis.count, plan.threads(), [&](std::size_t i) {
+    std::vector<cd> g(static_cast<std::size_t>(d * d)), phi_phase(static_cast<std::size_t>(2 * d - 1));
+    Eigen::VectorXcd h(d);
     for (std::size_t j = 0; j < y_axis.count; ++j) {
       const double x = x_axis.value(i), y = y_axis.value(j);
       table.evaluate(std::hypot(x, y), g.data());
@@ -329,6 +335,7 @@ GridDensity full_density(const SE2SpectrumPlan& plan, std::span<const Eigen::Mat
       for (std::size_t l = 0; l < t_axis.count; ++l)
         cell[l] = per_theta(static_cast<Eigen::Index>(l)).real() / (4 * pi * pi);
     }
+  });
   out.method = "fourier";
   out.sampling = "point values";
   return out;

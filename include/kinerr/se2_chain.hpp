@@ -64,6 +64,25 @@ struct WeightedPose {
 
 class SE2SpectrumPlan;
 
+/// Moments of a factor's random element g = (t, theta), with t = x + i y written as a complex
+/// number: what the exact position moments of a chain need (se2_resolution.hpp).
+struct TranslationMoments {
+  std::complex<double> mean;          ///< E t
+  double abs2 = 0.0;                  ///< E |t|^2
+  std::complex<double> square;        ///< E t^2
+  std::complex<double> conj_rotated;  ///< E [conj(t) e^{i theta}]
+  std::complex<double> rotated;       ///< E [t e^{i theta}]
+  double max_radius = 0.0;            ///< largest |t| the factor takes
+};
+
+/// Mean and covariance of xi = log(nominal()^{-1} g) in exponential coordinates
+/// (v_x, v_y, omega) of SE(2) (se2_gaussian.hpp): what the small-error Gaussian methods take
+/// from a factor.
+struct ExpCoordinateMoments {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+};
+
 /// One independent random SE(2) element of a chain, with everything the methods need: the Fourier
 /// transform for the convolution method, draws for Monte Carlo, a weighted enumeration for brute
 /// force. New kinds of link error derive from this.
@@ -87,6 +106,26 @@ class SE2Factor {
   virtual void apply_right(const SE2SpectrumPlan& plan, Eigen::MatrixXcd& rows) const = 0;
   /// F(0) is diagonal with entries E[exp(i n theta)], the orientation's Fourier coefficients.
   virtual std::complex<double> orientation_coefficient(int n) const = 0;
+
+  /// apply_right() for the nodes first_node .. first_node + rows.rows() - 1 only (row i of `rows`
+  /// belongs to node first_node + i), so that blocks of nodes can be processed independently, in
+  /// parallel. Must give every node the same values whatever the block. The default multiplies
+  /// by fourier_matrix() node by node (O(M^2) per node, correct for any factor).
+  virtual void apply_right_nodes(const SE2SpectrumPlan& plan, std::size_t first_node,
+                                 Eigen::MatrixXcd& rows) const;
+  /// Approximate real multiply-adds per node of apply_right_nodes(), for choosing between row
+  /// products and matrix powers on runs of identical factors. Default: a dense product.
+  virtual double row_cost(const SE2SpectrumPlan& plan) const;
+  /// A string that fixes the factor's distribution completely (kind, nominal values, error model
+  /// and parameters): factors with equal non-empty keys must have equal Fourier matrices. Used to
+  /// find runs of identical links, whose spectra are then powers of one link matrix. Empty (the
+  /// default): the factor equals only itself.
+  virtual std::string identity_key() const { return {}; }
+  /// Moments of g for the exact position moments. The default averages enumerate(1024).
+  virtual TranslationMoments translation_moments() const;
+  /// Exponential-coordinate mean and covariance about nominal(). The default averages the
+  /// logarithms of enumerate(1024).
+  virtual ExpCoordinateMoments exp_coordinate_moments() const;
 };
 
 using SE2FactorPtr = std::shared_ptr<const SE2Factor>;

@@ -24,6 +24,35 @@ namespace kinerr {
 /// Band limit: |m|, |n| <= M. The largest accepted value.
 inline constexpr int kMaxBandLimit = 512;
 
+/// Bessel values below this are dropped from translation products: spectrum rows are bounded by
+/// 1 in modulus, so the omitted terms change no entry by more than about 2e-18.
+inline constexpr double kNegligibleBessel = 1e-18;
+/// Row entries (of modulus <= 1) below this are treated as zero by translation products.
+inline constexpr double kNegligibleRowEntry = 1e-18;
+
+/// A stretch of a factor list (base first): factors [begin, begin + period) repeated `repeats`
+/// times in a row. Its spectrum is B^repeats with B = F_{begin+period-1} ... F_begin.
+struct FactorRun {
+  std::size_t begin = 0;
+  std::size_t period = 1;
+  std::size_t repeats = 1;
+};
+
+/// Longest block of factors that find_factor_runs() looks for (a link is two factors).
+inline constexpr std::size_t kMaxRunPeriod = 16;
+
+/// Splits `factors` into consecutive runs of identical blocks (identity_key(); empty keys match
+/// only the same object), greedily from the base, each run covering as many factors as possible.
+/// Every factor lies in exactly one run.
+std::vector<FactorRun> find_factor_runs(std::span<const SE2FactorPtr> factors);
+
+/// How SE2SpectrumPlan multiplies runs of identical factors. position_row(): by row products
+/// (k products per factor, O(k M w) per node with w the translation bandwidth), by repeated
+/// squaring of the block's (2M+1)^2 matrix per node (O(M^3 log k)), or whichever an operation
+/// count says is cheaper (automatic, the default). full_spectrum() squares for automatic and
+/// matrix_powers, and multiplies factor by factor for row_products.
+enum class RunPowerPolicy { automatic, row_products, matrix_powers };
+
 /// The IUR matrix U(g, p) of eq. 4 truncated to |m|, |n| <= M.
 /// @throws InvalidInput if M < 0, M > kMaxBandLimit or p < 0.
 Eigen::MatrixXcd se2_iur(const SE2& g, double p, int band_limit);
@@ -67,16 +96,35 @@ class SE2SpectrumPlan {
   std::size_t node_count() const { return quadrature_.size(); }
   double node(std::size_t k) const { return quadrature_.nodes[k]; }
 
+  /// Threads for position_row(), full_spectrum() and the syntheses planned from this plan;
+  /// 0 (the default): all hardware threads. Results do not depend on it: every node and grid
+  /// point is computed by one thread in a fixed order. @throws InvalidInput if threads < 0.
+  void set_threads(int threads);
+  /// The thread count in use (>= 1; 1 when kinerr is built without OpenMP).
+  int threads() const;
+  void set_run_power_policy(RunPowerPolicy policy) { run_power_policy_ = policy; }
+  RunPowerPolicy run_power_policy() const { return run_power_policy_; }
+
   /// J_0..J_{2M}(p_k r) for all nodes k (rows k), cached per r.
   const BesselTable& translation_bessel(double r) const;
+  /// Largest order j <= 2M with |J_j(p_k r)| >= kNegligibleBessel at some node (0 if none):
+  /// translation products skip orders beyond it. Cached with translation_bessel().
+  int translation_bandwidth(double r) const;
+  /// The same for the nodes first_node .. first_node + count - 1 only.
+  int translation_bandwidth(double r, std::size_t first_node, std::size_t count) const;
   /// The same values as a column-major (nodes x (4M+1)) matrix of signed orders: column j + 2M
   /// holds J_j(p_k r) for j = -2M..2M. Cached per r alongside translation_bessel().
   const Eigen::MatrixXd& translation_bessel_signed(double r) const;
 
   /// Row m = 0 of the chain's spectrum at every node: a (nodes x (2M+1)) matrix whose row k is
   /// e_0^T F_K^(p_k) ... F_1^(p_k), column n + M. This is all the position marginal needs.
+  /// Runs of identical factors (find_factor_runs()) are multiplied as the run power policy says.
+  /// Nodes are processed in fixed blocks; the first block runs alone first, so that lazily filled
+  /// caches (Bessel tables here, coefficient tables in error models) are complete before threads
+  /// share them.
   Eigen::MatrixXcd position_row(std::span<const SE2FactorPtr> factors) const;
-  /// The whole truncated spectrum F_K^ ... F_1^ at every node (for the full density).
+  /// The whole truncated spectrum F_K^ ... F_1^ at every node (for the full density). Runs of
+  /// identical factors are raised to their power by repeated squaring.
   std::vector<Eigen::MatrixXcd> full_spectrum(std::span<const SE2FactorPtr> factors) const;
   /// Orientation Fourier coefficients E[exp(i n theta_ee)], n = -N..N (index n + N): the diagonal
   /// of the spectrum at p = 0, exact up to the band limit N (default: the plan's M).
@@ -89,7 +137,11 @@ class SE2SpectrumPlan {
   struct TranslationTables {
     BesselTable by_node;
     Eigen::MatrixXd signed_orders;
+    int bandwidth = 0;
+    std::vector<int> node_bandwidth;
   };
+  int threads_ = 0;
+  RunPowerPolicy run_power_policy_ = RunPowerPolicy::automatic;
   const TranslationTables& translation_tables(double r) const;
   mutable std::map<double, std::unique_ptr<TranslationTables>> translation_cache_;
 };

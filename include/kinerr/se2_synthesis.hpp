@@ -23,7 +23,8 @@ namespace kinerr {
 
 /// Plan for the position marginal on a polar grid (r_j, phi_l): the table mu_k J_n(p_k r_j) and
 /// the angular synthesis matrix are built once; execute() is one weighted reduction over the
-/// nodes per radius and one dense matrix product.
+/// nodes per radius and one dense matrix product. Radii are spread over plan.threads() threads
+/// (each radius by one thread: the values do not depend on the count).
 class SE2PolarSynthesis {
  public:
   /// @throws InvalidInput if the template is not a polar_rphi grid or has r < 0.
@@ -36,6 +37,7 @@ class SE2PolarSynthesis {
   GridDensity template_;
   int band_limit_;
   std::size_t node_count_;
+  int threads_ = 1;
   BesselTable radial_;     // J_n(p_k r_j) at argument index j * nodes + k, n = 0..M
   std::vector<double> mu_; // quadrature weights
   Eigen::MatrixXd angular_;              // (2M+1) x phi_count: [1; 2 cos n phi; 2 sin n phi]/2pi
@@ -54,9 +56,10 @@ class SE2RadialTable {
   static constexpr double kStepTimesPmax = 0.5;
   static constexpr int kInterpolationOrder = 16;
 
+  /// The table is filled on `threads` threads (each grid radius by one thread).
   /// @throws InvalidInput if r_max is not finite and > 0 or shapes do not match.
   SE2RadialTable(const RadialQuadrature& quadrature, const Eigen::MatrixXcd& coefficients,
-                 std::vector<int> orders, double r_max);
+                 std::vector<int> orders, double r_max, int threads = 1);
   std::size_t columns() const { return orders_.size(); }
   double r_max() const { return r_max_; }
   /// a_c(r) for all c into out[0..columns), r in [0, r_max] by interpolation, beyond by direct().
@@ -86,12 +89,13 @@ class SE2PositionDensity {
   double operator()(double x, double y) const;
   /// The same without interpolation (reference path; slow).
   double direct(double x, double y) const;
-  /// Point values on a cartesian_xy grid.
+  /// Point values on a cartesian_xy grid (rows of x spread over the plan's threads).
   GridDensity on_grid(const GridDensity& cartesian_grid) const;
 
  private:
   double synthesize(const std::complex<double>* a, double phi) const;
   int band_limit_;
+  int threads_;
   SE2RadialTable table_;
 };
 
@@ -99,7 +103,8 @@ class SE2PositionDensity {
 GridDensity orientation_marginal(std::span<const std::complex<double>> coefficients,
                                  const GridDensity& orientation_grid);
 
-/// rho(x, y, theta) on a cartesian_xytheta grid from the full spectrum (one matrix per node).
+/// rho(x, y, theta) on a cartesian_xytheta grid from the full spectrum (one matrix per node),
+/// rows of x spread over the plan's threads.
 /// @throws InvalidInput if the grid or the spectrum does not match the plan.
 GridDensity full_density(const SE2SpectrumPlan& plan, std::span<const Eigen::MatrixXcd> spectrum,
                          const GridDensity& xytheta_grid);

@@ -17,6 +17,7 @@
 #include "kinerr/grid.hpp"
 #include "kinerr/joint_error.hpp"
 #include "kinerr/se2_chain.hpp"
+#include "kinerr/se2_link_error.hpp"
 
 namespace kinerr::python {
 
@@ -32,12 +33,20 @@ nlohmann::json from_python(py::handle object);
 /// because pybind11's holders cannot be pointers to const.
 using FactorHolder = std::shared_ptr<SE2Factor>;
 using ModelHolder = std::shared_ptr<AngleErrorModel>;
+using LengthHolder = std::shared_ptr<LengthErrorModel>;
+using FrameHolder = std::shared_ptr<FrameErrorSamples>;
 
 inline FactorHolder to_holder(const SE2FactorPtr& factor) {
   return std::const_pointer_cast<SE2Factor>(factor);
 }
 inline ModelHolder to_holder(const AngleErrorModelPtr& model) {
   return std::const_pointer_cast<AngleErrorModel>(model);
+}
+inline LengthHolder to_holder(const LengthErrorModelPtr& model) {
+  return std::const_pointer_cast<LengthErrorModel>(model);
+}
+inline FrameHolder to_holder(const FrameErrorSamplesPtr& samples) {
+  return std::const_pointer_cast<FrameErrorSamples>(samples);
 }
 std::vector<SE2FactorPtr> to_factors(const std::vector<FactorHolder>& factors);
 std::vector<FactorHolder> to_holders(const std::vector<SE2FactorPtr>& factors);
@@ -53,7 +62,10 @@ py::array_t<std::complex<double>> complex_array(const std::vector<std::complex<d
 void bind_errors(py::module_& m);
 void bind_se2(py::module_& m);
 void bind_models(py::module_& m);
+void bind_families(py::module_& m);
+void bind_link_errors(py::module_& m);
 void bind_chain(py::module_& m);
+void bind_link_factors(py::module_& m);
 void bind_grid(py::module_& m);
 void bind_fourier(py::module_& m);
 void bind_sampling(py::module_& m);

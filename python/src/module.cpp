@@ -110,7 +110,10 @@ PYBIND11_MODULE(_core, m) {
   bind_errors(m);
   bind_se2(m);
   bind_models(m);
+  bind_families(m);
+  bind_link_errors(m);
   bind_chain(m);
+  bind_link_factors(m);
   bind_grid(m);
   bind_fourier(m);
   bind_sampling(m);

@@ -146,17 +146,23 @@ void bind_chain(py::module_& m) {
                       "One link of a planar serial arm: a revolute joint at nominal angle theta0 "
                       "(relative to the previous link) with an error model, then a rigid "
                       "translation by `length` along the rotated x axis (paper eq. 7).")
-      .def(py::init([](double length, double nominal_angle, ModelHolder joint_error) {
+      .def(py::init([](double length, double nominal_angle, ModelHolder joint_error,
+                       LengthHolder length_error, FrameHolder end_frame_error) {
              SE2Link link;
              link.length = length;
              link.nominal_angle = nominal_angle;
              link.joint_error = std::move(joint_error);
+             link.length_error = std::move(length_error);
+             link.end_frame_error = std::move(end_frame_error);
              return link;
            }),
            py::arg("length") = 1.0, py::arg("nominal_angle") = 0.0,
-           py::arg("joint_error") = py::none(),
+           py::arg("joint_error") = py::none(), py::arg("length_error") = py::none(),
+           py::arg("end_frame_error") = py::none(),
            "Link of `length` (>= 0, chain's length unit), joint at `nominal_angle` (radians) with "
-           "error model `joint_error` (None: an exact joint).")
+           "error model `joint_error` (None: an exact joint), optional length error (a "
+           "LengthErrorModel: the link is T(L + delta)) and measured end-frame errors "
+           "(FrameErrorSamples, applied after T(L + delta)).")
       .def_readwrite("length", &SE2Link::length, "L >= 0, in the chain's length unit.")
       .def_readwrite("nominal_angle", &SE2Link::nominal_angle,
                      "theta0 in radians, relative to the previous link.")
@@ -164,12 +170,25 @@ void bind_chain(py::module_& m) {
           "joint_error", [](const SE2Link& self) { return to_holder(self.joint_error); },
           [](SE2Link& self, ModelHolder model) { self.joint_error = std::move(model); },
           "Density of e = theta - theta0 (an AngleErrorModel), or None for an exact joint.")
+      .def_property(
+          "length_error", [](const SE2Link& self) { return to_holder(self.length_error); },
+          [](SE2Link& self, LengthHolder model) { self.length_error = std::move(model); },
+          "Density of delta = L_actual - L (a LengthErrorModel), or None for an exact length.")
+      .def_property(
+          "end_frame_error", [](const SE2Link& self) { return to_holder(self.end_frame_error); },
+          [](SE2Link& self, FrameHolder samples) { self.end_frame_error = std::move(samples); },
+          "Measured end-frame errors (FrameErrorSamples) applied after T(L + delta), or None.")
       .def(
           "__repr__",
           [](const SE2Link& self) {
             return "SE2Link(length=" + repr_double(self.length) +
                    ", nominal_angle=" + repr_double(self.nominal_angle) + ", joint_error=" +
                    (self.joint_error ? self.joint_error->describe().dump() : std::string("None")) +
+                   (self.length_error ? ", length_error=" + self.length_error->describe().dump()
+                                      : std::string()) +
+                   (self.end_frame_error
+                        ? ", end_frame_error=" + self.end_frame_error->describe().dump()
+                        : std::string()) +
                    ")";
           },
           "SE2Link(length=..., nominal_angle=..., joint_error=...).");

@@ -82,7 +82,7 @@ def test_every_public_object_has_a_docstring():
     undocumented = []
     for name in public_names(_core):
         obj = getattr(_core, name)
-        if isinstance(obj, (int, str)):
+        if isinstance(obj, (int, float, str)):
             continue
         if not described(obj.__doc__, name):
             undocumented.append(name)
@@ -90,7 +90,7 @@ def test_every_public_object_has_a_docstring():
             for member, value in vars(obj).items():
                 if member.startswith("_") and member not in ("__init__", "__call__", "__mul__"):
                     continue
-                if member in INHERITED or isinstance(value, (int, str)) or value is None:
+                if member in INHERITED or isinstance(value, (int, float, str)) or value is None:
                     continue
                 if isinstance(value, obj) or (inspect.isclass(value) and value is not obj):
                     continue  # enum values; nested classes are checked as their own objects
