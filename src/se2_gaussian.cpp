@@ -110,7 +110,8 @@ Conditional condition(const Eigen::Matrix3d& sigma, double floor_xy, double floo
   Eigen::Vector2d lambda = eigen.eigenvalues().cwiseMax(floor_xy);
   if (!(lambda.minCoeff() > 0.0)) lambda = lambda.cwiseMax(1e-300);
   out.c = eigen.eigenvectors() * lambda.asDiagonal() * eigen.eigenvectors().transpose();
-  out.c_inverse = eigen.eigenvectors() * lambda.cwiseInverse().asDiagonal() * eigen.eigenvectors().transpose();
+  out.c_inverse =
+      eigen.eigenvectors() * lambda.cwiseInverse().asDiagonal() * eigen.eigenvectors().transpose();
   out.c_norm = 1.0 / (2.0 * pi * std::sqrt(lambda(0) * lambda(1)));
   return out;
 }
@@ -124,7 +125,8 @@ double position_floor(const GridDensity& grid) {
 /// The position marginal at points t, by the omega integral of gaussian_density().
 class PositionIntegral {
  public:
-  PositionIntegral(const SE2Gaussian& g, double floor_xy) : g_(g), cond_(condition(g.covariance, floor_xy, 0.0)) {
+  PositionIntegral(const SE2Gaussian& g, double floor_xy)
+      : g_(g), cond_(condition(g.covariance, floor_xy, 0.0)) {
     if (!(g.covariance(2, 2) > 0.0)) return;  // omega = 0: a plain 2-D normal
     // Panels of half the sd of omega given v (for the joint with the floored C).
     Eigen::Matrix3d joint;
@@ -189,7 +191,8 @@ class PositionIntegral {
 
 nlohmann::json describe(const SE2Gaussian& g) {
   nlohmann::json cov = nlohmann::json::array();
-  for (int i = 0; i < 3; ++i) cov.push_back({g.covariance(i, 0), g.covariance(i, 1), g.covariance(i, 2)});
+  for (int i = 0; i < 3; ++i)
+    cov.push_back({g.covariance(i, 0), g.covariance(i, 1), g.covariance(i, 2)});
   return {{"mean", {g.mean.x(), g.mean.y(), g.mean.theta()}}, {"covariance", cov}};
 }
 
@@ -255,8 +258,10 @@ SE2Gaussian compose(const SE2Gaussian& a, const SE2Gaussian& b, GaussianOrder or
   out.covariance = big_a + big_b;
   if (order == GaussianOrder::second) {
     std::array<Eigen::Matrix3d, 3> basis;
-    for (int i = 0; i < 3; ++i) basis[static_cast<std::size_t>(i)] = se2_ad(Eigen::Vector3d::Unit(i));
-    Eigen::Matrix3d a2 = Eigen::Matrix3d::Zero(), b2 = Eigen::Matrix3d::Zero(), c = Eigen::Matrix3d::Zero();
+    for (int i = 0; i < 3; ++i)
+      basis[static_cast<std::size_t>(i)] = se2_ad(Eigen::Vector3d::Unit(i));
+    Eigen::Matrix3d a2 = Eigen::Matrix3d::Zero(), b2 = Eigen::Matrix3d::Zero(),
+                    c = Eigen::Matrix3d::Zero();
     for (std::size_t i = 0; i < 3; ++i)
       for (std::size_t j = 0; j < 3; ++j) {
         const auto ii = static_cast<Eigen::Index>(i), jj = static_cast<Eigen::Index>(j);
@@ -264,7 +269,9 @@ SE2Gaussian compose(const SE2Gaussian& a, const SE2Gaussian& b, GaussianOrder or
         b2 += big_b(ii, jj) * basis[i] * basis[j];
         c += big_a(ii, jj) * basis[i] * big_b * basis[j].transpose();
       }
-    out.covariance += (a2 * big_b + big_b * a2.transpose() + b2 * big_a + big_a * b2.transpose()) / 12.0 + c / 4.0;
+    out.covariance +=
+        (a2 * big_b + big_b * a2.transpose() + b2 * big_a + big_a * b2.transpose()) / 12.0 +
+        c / 4.0;
   }
   out.covariance = 0.5 * (out.covariance + out.covariance.transpose());
   return out;
@@ -378,8 +385,8 @@ GridDensity gaussian_density(const SE2Gaussian& gaussian, const GridDensity& gri
       const Axis &ax = grid.axes[0], &ay = grid.axes[1], &at = grid.axes[2];
       detail::parallel_for(ax.count, thread_count, [&](std::size_t i) {
         for (std::size_t j = 0; j < ay.count; ++j) {
-          const Eigen::Vector2d t =
-              rt * Eigen::Vector2d(ax.value(i) - gaussian.mean.x(), ay.value(j) - gaussian.mean.y());
+          const Eigen::Vector2d t = rt * Eigen::Vector2d(ax.value(i) - gaussian.mean.x(),
+                                                         ay.value(j) - gaussian.mean.y());
           for (std::size_t l = 0; l < at.count; ++l) {
             const double base = wrap_angle(at.value(l) - gaussian.mean.theta());
             double sum = 0.0;
@@ -390,13 +397,15 @@ GridDensity gaussian_density(const SE2Gaussian& gaussian, const GridDensity& gri
               if (det_v < 1e-14) continue;
               const Eigen::Vector2d v = rotation(-0.5 * w) * t / half_sinc(w) - cond.b * w;
               const double q = v.dot(cond.c_inverse * v) + w * w / cond.s;
-              if (q < 1400.0) sum += std::exp(-0.5 * q) * cond.c_norm / std::sqrt(2.0 * pi * cond.s) / det_v;
+              if (q < 1400.0)
+                sum += std::exp(-0.5 * q) * cond.c_norm / std::sqrt(2.0 * pi * cond.s) / det_v;
             }
             out.values[(i * ay.count + j) * at.count + l] = sum;
           }
         }
       });
-      parameters["variance_floor"] = {{"position", floor_xy}, {"omega", s < floor_w ? floor_w : 0.0}};
+      parameters["variance_floor"] = {{"position", floor_xy},
+                                      {"omega", s < floor_w ? floor_w : 0.0}};
       break;
     }
   }

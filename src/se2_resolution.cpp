@@ -30,7 +30,8 @@ PositionMoments to_position(const ComplexMoments& z) {
   // E|z - mu|^2 = sxx + syy,  E(z - mu)^2 = sxx - syy + 2 i sxy.
   const double total = std::max(z.abs2 - std::norm(z.mean), 0.0);
   const cd d = z.square - z.mean * z.mean;
-  out.covariance << 0.5 * (total + d.real()), 0.5 * d.imag(), 0.5 * d.imag(), 0.5 * (total - d.real());
+  out.covariance << 0.5 * (total + d.real()), 0.5 * d.imag(), 0.5 * d.imag(),
+      0.5 * (total - d.real());
   out.reach = z.reach;
   return out;
 }
@@ -45,7 +46,8 @@ double bessel_tail(double x, double log_inverse_tolerance) {
 
 TranslationMoments SE2Factor::translation_moments() const {
   TranslationMoments out;
-  const auto values = deterministic() ? std::vector<WeightedPose>{{nominal(), 1.0}} : enumerate(1024);
+  const auto values =
+      deterministic() ? std::vector<WeightedPose>{{nominal(), 1.0}} : enumerate(1024);
   for (const auto& v : values) {
     const cd t(v.pose.x(), v.pose.y()), turn = std::polar(1.0, v.pose.theta());
     out.mean += v.weight * t;
@@ -65,7 +67,8 @@ std::vector<PositionMoments> partial_moments(std::span<const SE2FactorPtr> facto
   for (std::size_t j = factors.size(); j-- > 0;) {
     if (!factors[j]) throw InvalidInput("factors[" + std::to_string(j) + "]", "is null");
     const TranslationMoments t = factors[j]->translation_moments();
-    const cd e1 = factors[j]->orientation_coefficient(1), e2 = factors[j]->orientation_coefficient(2);
+    const cd e1 = factors[j]->orientation_coefficient(1),
+             e2 = factors[j]->orientation_coefficient(2);
     ComplexMoments next;
     next.mean = t.mean + e1 * z.mean;
     next.abs2 = t.abs2 + 2.0 * (t.conj_rotated * z.mean).real() + z.abs2;
@@ -94,8 +97,9 @@ Resolution choose_resolution(const SE2Chain& chain, double tolerance) {
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(full.covariance);
   const double lambda_min = eigen.eigenvalues()(0), lambda_max = eigen.eigenvalues()(1);
   if (!(lambda_min > 1e-30 * std::max(1.0, full.reach * full.reach)))
-    throw InvalidInput("chain", "the end position has no spread in some direction (no joint error, "
-                                "or all of it along a line): no Fourier resolution resolves it");
+    throw InvalidInput("chain",
+                       "the end position has no spread in some direction (no joint error, "
+                       "or all of it along a line): no Fourier resolution resolves it");
   const double p_gauss = kappa / std::sqrt(lambda_min);
 
   // Band limit. The row after the factors j..K-1 (partial product j) holds the angular
@@ -110,7 +114,8 @@ Resolution choose_resolution(const SE2Chain& chain, double tolerance) {
   const int scan = kMaxBandLimit + 1;
   std::vector<double> log_prefix(static_cast<std::size_t>(scan) + 1, 0.0);  // factors < j
   std::map<std::string, std::vector<double>> log_coefficients;              // by identity_key
-  std::vector<double> radius(partial.size()), damping_limit(partial.size()), spread_limit(partial.size());
+  std::vector<double> radius(partial.size()), damping_limit(partial.size()),
+      spread_limit(partial.size());
   for (std::size_t j = 0; j < partial.size(); ++j) {
     double limit = std::numeric_limits<double>::infinity();
     if (j > 0) {
@@ -122,11 +127,13 @@ Resolution choose_resolution(const SE2Chain& chain, double tolerance) {
         if (it == log_coefficients.end()) {
           own.resize(static_cast<std::size_t>(scan) + 1);
           for (int n = 0; n <= scan; ++n)
-            own[static_cast<std::size_t>(n)] = std::log(std::max(std::abs(factor.orientation_coefficient(n)), 1e-300));
+            own[static_cast<std::size_t>(n)] =
+                std::log(std::max(std::abs(factor.orientation_coefficient(n)), 1e-300));
           if (!key.empty()) it = log_coefficients.emplace(key, own).first;
         }
         const std::vector<double>& logs = it == log_coefficients.end() ? own : it->second;
-        for (int n = 0; n <= scan; ++n) log_prefix[static_cast<std::size_t>(n)] += logs[static_cast<std::size_t>(n)];
+        for (int n = 0; n <= scan; ++n)
+          log_prefix[static_cast<std::size_t>(n)] += logs[static_cast<std::size_t>(n)];
       }
       int largest = 0;
       for (int n = scan; n >= 1; --n)
@@ -174,7 +181,8 @@ Resolution choose_resolution(const SE2Chain& chain, double tolerance) {
     const SE2SpectrumPlan plan(std::min(band_for(p, -1.0), kMaxBandLimit), probe);
     const Eigen::MatrixXcd row = plan.position_row(factors);
     for (int c = 0; c < row.cols(); ++c)
-      if (std::abs(row(0, c)) >= tolerance) harmonics = std::max(harmonics, std::abs(c - plan.band_limit()) + 1);
+      if (std::abs(row(0, c)) >= tolerance)
+        harmonics = std::max(harmonics, std::abs(c - plan.band_limit()) + 1);
     return row.cwiseAbs().maxCoeff();
   };
   constexpr double kProbeGrowth = 1.25;
@@ -196,8 +204,8 @@ Resolution choose_resolution(const SE2Chain& chain, double tolerance) {
 
   const int band_limit = band_for(p_max, harmonics);
   if (band_limit > kMaxBandLimit)
-    throw ResourceLimit("choose_resolution: the chain needs band limit " + std::to_string(band_limit) +
-                        " > " + std::to_string(kMaxBandLimit));
+    throw ResourceLimit("choose_resolution: the chain needs band limit " +
+                        std::to_string(band_limit) + " > " + std::to_string(kMaxBandLimit));
 
   // Window and radius: kappa standard deviations of the widest direction, within the reach.
   const double half_width = std::min(kappa * std::sqrt(lambda_max), full.reach);
@@ -206,7 +214,8 @@ Resolution choose_resolution(const SE2Chain& chain, double tolerance) {
   // Gauss-Legendre panel integrates e^{i w p} over a phase t with error about
   // (t/2)^(2q) / (2q)!, which is the tolerance at t = 2 (tolerance (2q)!)^(1/(2q)).
   const double q = kResolutionGaussOrder;
-  const double panel_phase = 2.0 * std::exp((std::log(tolerance) + std::lgamma(2.0 * q + 1.0)) / (2.0 * q));
+  const double panel_phase =
+      2.0 * std::exp((std::log(tolerance) + std::lgamma(2.0 * q + 1.0)) / (2.0 * q));
   const int panels = std::max(1, static_cast<int>(std::ceil(p_max * 2.0 * r_max / panel_phase)));
 
   Resolution out;

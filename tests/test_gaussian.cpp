@@ -59,7 +59,8 @@ Eigen::Vector3d log_reference(const SE2& g) {
   const double w = g.theta();
   // w sin w / (2 - 2 cos w) cancels below |w| = 1e-3, where its series 1 - w^2/12 is exact to
   // O(w^4); w (1 - cos w) / (2 - 2 cos w) is w/2 exactly.
-  const double ks = std::abs(w) < 1e-3 ? 1.0 - w * w / 12.0 : w * std::sin(w) / (2.0 - 2.0 * std::cos(w));
+  const double ks =
+      std::abs(w) < 1e-3 ? 1.0 - w * w / 12.0 : w * std::sin(w) / (2.0 - 2.0 * std::cos(w));
   const double kc = 0.5 * w;
   return {ks * g.x() + kc * g.y(), -kc * g.x() + ks * g.y(), w};
 }
@@ -77,8 +78,9 @@ SE2Chain arm(int links, double length, double angle, double stddev) {
 constexpr double kIdentityTolerance = 1e-12;
 
 TEST(SE2ExpLog, ExpMatchesTheMatrixExponentialAndLogInvertsIt) {
-  for (const Eigen::Vector3d xi : {Eigen::Vector3d(0.3, -0.7, 0.0), Eigen::Vector3d(1.2, 0.4, 2.9),
-                                   Eigen::Vector3d(-0.5, 2.0, -1.3), Eigen::Vector3d(0.1, 0.2, 1e-7)}) {
+  for (const Eigen::Vector3d xi :
+       {Eigen::Vector3d(0.3, -0.7, 0.0), Eigen::Vector3d(1.2, 0.4, 2.9),
+        Eigen::Vector3d(-0.5, 2.0, -1.3), Eigen::Vector3d(0.1, 0.2, 1e-7)}) {
     const SE2 g = se2_exp(xi);
     EXPECT_TRUE(kinerr::testing::MatricesNear(g.matrix(), matrix_exp(hat(xi)), kIdentityTolerance));
     EXPECT_TRUE(kinerr::testing::MatricesNear(se2_log(g), xi, kIdentityTolerance));
@@ -90,7 +92,8 @@ TEST(SE2ExpLog, AdjointConjugatesAndAdIsTheCommutator) {
   const SE2 g(0.7, -1.1, 2.2);
   const Eigen::Vector3d xi(0.4, 0.9, -0.6), eta(-1.3, 0.2, 0.8);
   EXPECT_TRUE(kinerr::testing::MatricesNear((g * se2_exp(xi) * g.inverse()).matrix(),
-                                            se2_exp(se2_adjoint(g) * xi).matrix(), kIdentityTolerance));
+                                            se2_exp(se2_adjoint(g) * xi).matrix(),
+                                            kIdentityTolerance));
   const Eigen::Matrix3d commutator = hat(xi) * hat(eta) - hat(eta) * hat(xi);
   EXPECT_TRUE(kinerr::testing::MatricesNear(hat(se2_ad(xi) * eta), commutator, kIdentityTolerance));
 }
@@ -107,7 +110,8 @@ TEST(AngleErrorMoments, MatchClosedForms) {
   EXPECT_NEAR(uniform.mean, 0.0, kKinkTolerance);
   EXPECT_NEAR(uniform.variance, 0.64 / 12.0, kKinkTolerance);
   // A shifted model: the mean moves, the variance does not.
-  const auto shifted = angle_error_moments(ShiftedAngleError(std::make_shared<UniformBacklash>(0.8), 0.25));
+  const auto shifted =
+      angle_error_moments(ShiftedAngleError(std::make_shared<UniformBacklash>(0.8), 0.25));
   EXPECT_NEAR(shifted.mean, 0.25, kKinkTolerance);
   EXPECT_NEAR(shifted.variance, 0.64 / 12.0, kKinkTolerance);
 }
@@ -119,7 +123,8 @@ TEST(GaussianPropagation, FirstOrderIsTheGeometricJacobian) {
   SE2Chain chain;
   const std::vector<double> lengths{0.8, 0.5, 0.3}, angles{0.4, -0.9, 1.3}, sds{0.01, 0.03, 0.02};
   for (int i = 0; i < 3; ++i)
-    chain.links.push_back({lengths[i], angles[i], std::make_shared<WrappedNormal>(WrappedNormal::standard(sds[i]))});
+    chain.links.push_back(
+        {lengths[i], angles[i], std::make_shared<WrappedNormal>(WrappedNormal::standard(sds[i]))});
   chain.base = SE2(0.2, 0.1, 0.3);
   const SE2 end = chain.nominal_end_pose();
   Eigen::Matrix3d expected = Eigen::Matrix3d::Zero();
@@ -129,8 +134,10 @@ TEST(GaussianPropagation, FirstOrderIsTheGeometricJacobian) {
     const Eigen::Vector2d world(-d.y(), d.x());
     const Eigen::Vector2d body = Eigen::Rotation2Dd(-end.theta()) * world;
     const Eigen::Vector3d a(body.x(), body.y(), 1.0);
-    expected += sds[static_cast<std::size_t>(i)] * sds[static_cast<std::size_t>(i)] * a * a.transpose();
-    joint = joint * SE2::rotation(angles[static_cast<std::size_t>(i)]) * SE2::translation(lengths[static_cast<std::size_t>(i)], 0.0);
+    expected +=
+        sds[static_cast<std::size_t>(i)] * sds[static_cast<std::size_t>(i)] * a * a.transpose();
+    joint = joint * SE2::rotation(angles[static_cast<std::size_t>(i)]) *
+            SE2::translation(lengths[static_cast<std::size_t>(i)], 0.0);
   }
   const SE2Gaussian g = propagate_gaussian(chain, GaussianOrder::first);
   EXPECT_TRUE(kinerr::testing::MatricesNear(g.mean.matrix(), end.matrix(), kIdentityTolerance));
@@ -142,7 +149,8 @@ TEST(GaussianPropagation, FirstOrderIsTheGeometricJacobian) {
 Eigen::Matrix3d exact_log_covariance(const SE2Chain& chain, double stddev) {
   constexpr int kNodes = 24;
   Eigen::MatrixXd jacobi = Eigen::MatrixXd::Zero(kNodes, kNodes);
-  for (int k = 1; k < kNodes; ++k) jacobi(k, k - 1) = jacobi(k - 1, k) = std::sqrt(static_cast<double>(k));
+  for (int k = 1; k < kNodes; ++k)
+    jacobi(k, k - 1) = jacobi(k - 1, k) = std::sqrt(static_cast<double>(k));
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(jacobi);
   const Eigen::VectorXd x = eigen.eigenvalues();
   const Eigen::VectorXd w = eigen.eigenvectors().row(0).array().square();
@@ -185,9 +193,9 @@ TEST(GaussianPropagation, SecondOrderIsAccurateToFourthOrderInTheErrors) {
   EXPECT_GT(second_coarse / second_fine, 12.0);
   EXPECT_LT(second_coarse / second_fine, 20.0);
   EXPECT_LT(second_fine, 0.05 * first_fine);
-  ::testing::Test::RecordProperty("relative_errors",
-                                  std::to_string(first_coarse) + " " + std::to_string(first_fine) + " " +
-                                      std::to_string(second_coarse) + " " + std::to_string(second_fine));
+  ::testing::Test::RecordProperty(
+      "relative_errors", std::to_string(first_coarse) + " " + std::to_string(first_fine) + " " +
+                             std::to_string(second_coarse) + " " + std::to_string(second_fine));
 }
 
 TEST(GaussianPropagation, DeterministicFactorsMoveTheCovarianceByTheAdjoint) {
@@ -199,8 +207,10 @@ TEST(GaussianPropagation, DeterministicFactorsMoveTheCovarianceByTheAdjoint) {
   const Eigen::Matrix3d ad = se2_adjoint(b.mean.inverse());
   for (GaussianOrder order : {GaussianOrder::first, GaussianOrder::second}) {
     const SE2Gaussian c = compose(a, b, order);
-    EXPECT_TRUE(kinerr::testing::MatricesNear(c.covariance, ad * a.covariance * ad.transpose(), kIdentityTolerance));
-    EXPECT_TRUE(kinerr::testing::MatricesNear(c.mean.matrix(), (a.mean * b.mean).matrix(), kIdentityTolerance));
+    EXPECT_TRUE(kinerr::testing::MatricesNear(c.covariance, ad * a.covariance * ad.transpose(),
+                                              kIdentityTolerance));
+    EXPECT_TRUE(kinerr::testing::MatricesNear(c.mean.matrix(), (a.mean * b.mean).matrix(),
+                                              kIdentityTolerance));
   }
 }
 
@@ -209,7 +219,8 @@ GridDensity square_grid(double cx, double cy, double half, std::size_t count) {
   GridDensity grid;
   grid.kind = GridKind::cartesian_xy;
   const double h = 2 * half / static_cast<double>(count);
-  grid.axes = {{"x", "m", cx - half + 0.5 * h, h, count}, {"y", "m", cy - half + 0.5 * h, h, count}};
+  grid.axes = {{"x", "m", cx - half + 0.5 * h, h, count},
+               {"y", "m", cy - half + 0.5 * h, h, count}};
   grid.allocate();
   return grid;
 }
@@ -226,7 +237,8 @@ TEST(GaussianDensity, NoOrientationSpreadGivesThePlanarNormal) {
   for (std::size_t i = 0; i < 50; ++i)
     for (std::size_t j = 0; j < 50; ++j) {
       const Eigen::Vector2d t(d.axes[0].value(i) - 0.3, d.axes[1].value(j) + 0.2);
-      EXPECT_TRUE(kinerr::testing::RelativelyNear(d.values[i * 50 + j], norm * std::exp(-0.5 * t.dot(inverse * t)),
+      EXPECT_TRUE(kinerr::testing::RelativelyNear(d.values[i * 50 + j],
+                                                  norm * std::exp(-0.5 * t.dot(inverse * t)),
                                                   kIdentityTolerance, 1e-300));
     }
 }
@@ -246,7 +258,8 @@ TEST(GaussianDensity, SmallErrorsApproachTheLinearisedPlanarNormal) {
     const double norm = 1.0 / (2 * pi * std::sqrt(cov.determinant()));
     for (std::size_t i = 0; i < 80; ++i)
       for (std::size_t j = 0; j < 80; ++j) {
-        const Eigen::Vector2d t(planar.axes[0].value(i) - g.mean.x(), planar.axes[1].value(j) - g.mean.y());
+        const Eigen::Vector2d t(planar.axes[0].value(i) - g.mean.x(),
+                                planar.axes[1].value(j) - g.mean.y());
         planar.values[i * 80 + j] = norm * std::exp(-0.5 * t.dot(inverse * t));
       }
     EXPECT_NEAR(total_mass(d), 1.0, 1e-6);
@@ -264,7 +277,8 @@ TEST(GaussianDensity, FullDensityIntegratesToTheOrientationMarginal) {
   g.covariance << 0.02, 0.004, 0.006, 0.004, 0.03, -0.008, 0.006, -0.008, 0.09;
   GridDensity full;
   full.kind = GridKind::cartesian_xytheta;
-  full.axes = {{"x", "m", -0.9 + 0.0125, 0.025, 80}, {"y", "m", -0.8 + 0.0125, 0.025, 80},
+  full.axes = {{"x", "m", -0.9 + 0.0125, 0.025, 80},
+               {"y", "m", -0.8 + 0.0125, 0.025, 80},
                {"theta", "rad", -pi + pi / 48, pi / 24, 48}};
   const GridDensity d = gaussian_density(g, full, 0);
   const GridDensity o = gaussian_density(g, make_orientation_grid(48), 0);
@@ -300,7 +314,8 @@ TEST(GaussianDensity, PositionMarginalMatchesDrawsOfMuExpXi) {
   for (std::uint64_t s = 0; s < kSamples; ++s) {
     const Eigen::Vector3d xi = root * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal());
     const SE2 pose = g.mean * from_matrix(matrix_exp(hat(xi)));
-    const double fx = (pose.x() - (1.0 - half)) / counts.axes[0].step, fy = (pose.y() - (0.5 - half)) / counts.axes[1].step;
+    const double fx = (pose.x() - (1.0 - half)) / counts.axes[0].step,
+                 fy = (pose.y() - (0.5 - half)) / counts.axes[1].step;
     if (fx < 0 || fy < 0 || fx >= kCells || fy >= kCells) {
       ++outside;
       continue;
@@ -316,7 +331,8 @@ TEST(GaussianDensity, PositionMarginalMatchesDrawsOfMuExpXi) {
     chi += (counts.values[c] - expected) * (counts.values[c] - expected) / expected;
     dof += 1.0;
   }
-  chi += (pooled_observed - pooled_expected) * (pooled_observed - pooled_expected) / pooled_expected;
+  chi +=
+      (pooled_observed - pooled_expected) * (pooled_observed - pooled_expected) / pooled_expected;
   // Upper 1e-6 quantile of chi-square (Wilson-Hilferty, z = 4.753).
   const double a = 2.0 / (9.0 * dof);
   EXPECT_LT(chi, dof * std::pow(1.0 - a + 4.753 * std::sqrt(a), 3.0)) << "dof " << dof;

@@ -59,9 +59,11 @@ struct ChiSquare {
 ChiSquare chi_square(const GridDensity& monte_carlo, const std::vector<double>& probability,
                      std::uint64_t samples) {
   ChiSquare out;
-  double pooled_observed = static_cast<double>(samples), pooled_expected = static_cast<double>(samples);
+  double pooled_observed = static_cast<double>(samples),
+         pooled_expected = static_cast<double>(samples);
   for (std::size_t i = 0; i < probability.size(); ++i) {
-    const double observed = std::round(monte_carlo.values[i] * monte_carlo.cell_measure(i) * samples);
+    const double observed =
+        std::round(monte_carlo.values[i] * monte_carlo.cell_measure(i) * samples);
     const double expected = probability[i] * static_cast<double>(samples);
     if (expected < 20.0) continue;
     pooled_observed -= observed;
@@ -70,7 +72,8 @@ ChiSquare chi_square(const GridDensity& monte_carlo, const std::vector<double>& 
     out.dof += 1.0;
   }
   if (pooled_expected >= 20.0)
-    out.statistic += (pooled_observed - pooled_expected) * (pooled_observed - pooled_expected) / pooled_expected;
+    out.statistic +=
+        (pooled_observed - pooled_expected) * (pooled_observed - pooled_expected) / pooled_expected;
   else
     out.dof -= 1.0;  // the probabilities are then constrained to sum to 1 without a pooled cell
   return out;
@@ -80,8 +83,10 @@ ChiSquare chi_square(const GridDensity& monte_carlo, const std::vector<double>& 
 /// points per cell (the point values of a Fourier density are not cell averages). Accurate where
 /// the density is smooth within each cell, so grids must not cut through an edge of the density.
 std::vector<double> cell_probabilities(const SE2PositionDensity& density, const GridDensity& grid) {
-  const double x[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526};
-  const double w[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538};
+  const double x[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
+                       0.8611363115940526};
+  const double w[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
+                       0.3478548451374538};
   const bool polar = grid.kind == GridKind::polar_rphi;
   const Axis &a0 = grid.axes[0], &a1 = grid.axes[1];
   std::vector<double> out(grid.size());
@@ -90,8 +95,10 @@ std::vector<double> cell_probabilities(const SE2PositionDensity& density, const 
       double sum = 0.0;
       for (int a = 0; a < 4; ++a)
         for (int b = 0; b < 4; ++b) {
-          const double u = a0.value(i) + 0.5 * a0.step * x[a], v = a1.value(j) + 0.5 * a1.step * x[b];
-          sum += w[a] * w[b] * (polar ? u * density(u * std::cos(v), u * std::sin(v)) : density(u, v));
+          const double u = a0.value(i) + 0.5 * a0.step * x[a],
+                       v = a1.value(j) + 0.5 * a1.step * x[b];
+          sum +=
+              w[a] * w[b] * (polar ? u * density(u * std::cos(v), u * std::sin(v)) : density(u, v));
         }
       out[i * a1.count + j] = sum * 0.25 * a0.step * a1.step;
     }
@@ -110,7 +117,8 @@ GridDensity window_grid(const Resolution& res, std::size_t count, double scale =
 
 /// e_0^T F_K ... F_1 at every node by dense per-node products of fourier_matrix() (no runs, no
 /// node blocks, no bands): the reference for position_row().
-Eigen::MatrixXcd dense_position_row(const SE2SpectrumPlan& plan, const std::vector<SE2FactorPtr>& factors) {
+Eigen::MatrixXcd dense_position_row(const SE2SpectrumPlan& plan,
+                                    const std::vector<SE2FactorPtr>& factors) {
   Eigen::MatrixXcd rows(static_cast<Eigen::Index>(plan.node_count()), plan.dimension());
   Eigen::MatrixXcd f;
   for (std::size_t k = 0; k < plan.node_count(); ++k) {
@@ -137,7 +145,8 @@ TEST(FactorRuns, IdenticalLinksFormOneRunOfPeriodTwo) {
 
 TEST(FactorRuns, EqualParametersInSeparateModelObjectsStillMatch) {
   SE2Chain chain;
-  for (int i = 0; i < 6; ++i) chain.links.push_back({0.5, 0.2, normal_joint(0.1)});  // new model each
+  for (int i = 0; i < 6; ++i)
+    chain.links.push_back({0.5, 0.2, normal_joint(0.1)});  // new model each
   chain.base = SE2(1.0, 0.0, 0.3);
   chain.tool = SE2(0.1, 0.0, 0.0);
   const auto runs = find_factor_runs(factorize(chain));
@@ -188,9 +197,11 @@ TEST(LongChainProduct, RowPowersAndRowProductsMatchTheDenseProduct) {
   SE2SpectrumPlan plan(24, RadialQuadrature::gauss_legendre(80.0, 4, 10));
   const Eigen::MatrixXcd reference = dense_position_row(plan, factors);
   plan.set_run_power_policy(RunPowerPolicy::row_products);
-  EXPECT_TRUE(kinerr::testing::MatricesNear(plan.position_row(factors), reference, kSameProductTolerance));
+  EXPECT_TRUE(
+      kinerr::testing::MatricesNear(plan.position_row(factors), reference, kSameProductTolerance));
   plan.set_run_power_policy(RunPowerPolicy::matrix_powers);
-  EXPECT_TRUE(kinerr::testing::MatricesNear(plan.position_row(factors), reference, kSameProductTolerance));
+  EXPECT_TRUE(
+      kinerr::testing::MatricesNear(plan.position_row(factors), reference, kSameProductTolerance));
 }
 
 TEST(LongChainProduct, FullSpectrumPowersMatchPlainProducts) {
@@ -204,12 +215,14 @@ TEST(LongChainProduct, FullSpectrumPowersMatchPlainProducts) {
   const auto powers = plan.full_spectrum(factors);
   ASSERT_EQ(plain.size(), powers.size());
   for (std::size_t k = 0; k < plain.size(); ++k)
-    EXPECT_TRUE(kinerr::testing::MatricesNear(powers[k], plain[k], kSameProductTolerance)) << "node " << k;
+    EXPECT_TRUE(kinerr::testing::MatricesNear(powers[k], plain[k], kSameProductTolerance))
+        << "node " << k;
   // Row 0 of the full spectrum is the position row.
   const Eigen::MatrixXcd row = plan.position_row(factors);
   for (std::size_t k = 0; k < plain.size(); ++k)
     EXPECT_TRUE(kinerr::testing::MatricesNear(powers[k].row(plan.band_limit()),
-                                              row.row(static_cast<Eigen::Index>(k)), kSameProductTolerance));
+                                              row.row(static_cast<Eigen::Index>(k)),
+                                              kSameProductTolerance));
 }
 
 TEST(LongChainProduct, ResultsDoNotDependOnTheThreadCount) {
@@ -221,16 +234,20 @@ TEST(LongChainProduct, ResultsDoNotDependOnTheThreadCount) {
   const Eigen::MatrixXcd row1 = one.position_row(factors), row2 = two.position_row(factors);
   EXPECT_EQ((row1 - row2).cwiseAbs().maxCoeff(), 0.0);
   const auto full1 = one.full_spectrum(factors), full2 = two.full_spectrum(factors);
-  for (std::size_t k = 0; k < full1.size(); ++k) EXPECT_EQ((full1[k] - full2[k]).cwiseAbs().maxCoeff(), 0.0);
+  for (std::size_t k = 0; k < full1.size(); ++k)
+    EXPECT_EQ((full1[k] - full2[k]).cwiseAbs().maxCoeff(), 0.0);
 
   const GridDensity polar = make_polar_grid(0.005, 0.01, 100, 72, "m");
-  EXPECT_EQ(SE2PolarSynthesis(one, polar).execute(row1).values, SE2PolarSynthesis(two, polar).execute(row2).values);
+  EXPECT_EQ(SE2PolarSynthesis(one, polar).execute(row1).values,
+            SE2PolarSynthesis(two, polar).execute(row2).values);
   const GridDensity cartesian = make_cartesian_grid(-1.0, 1.0, 40, "m");
   EXPECT_EQ(SE2PositionDensity(one, row1, 1.5).on_grid(cartesian).values,
             SE2PositionDensity(two, row2, 1.5).on_grid(cartesian).values);
   GridDensity full;
   full.kind = GridKind::cartesian_xytheta;
-  full.axes = {{"x", "m", -0.9, 0.1, 19}, {"y", "m", -0.9, 0.1, 19}, {"theta", "rad", -pi + pi / 12, pi / 6, 12}};
+  full.axes = {{"x", "m", -0.9, 0.1, 19},
+               {"y", "m", -0.9, 0.1, 19},
+               {"theta", "rad", -pi + pi / 12, pi / 6, 12}};
   full.allocate();
   EXPECT_EQ(full_density(one, full1, full).values, full_density(two, full2, full).values);
 }
@@ -245,13 +262,16 @@ TEST(PositionMoments, MatchAnIndependentDoubleSum) {
   std::vector<AngleErrorModelPtr> models{normal_joint(0.1), std::make_shared<VonMises>(30.0),
                                          std::make_shared<UniformBacklash>(0.6), normal_joint(0.4)};
   for (int i = 0; i < 23; ++i)
-    chain.links.push_back({0.1 + 0.03 * (i % 5), 0.2 * std::sin(i), models[static_cast<std::size_t>(i) % models.size()]});
+    chain.links.push_back({0.1 + 0.03 * (i % 5), 0.2 * std::sin(i),
+                           models[static_cast<std::size_t>(i) % models.size()]});
   // z = sum_i L_i e^{i Theta_i}, Theta_i = alpha_1 + ... + alpha_i, alpha_k = theta0_k + e_k.
   const std::size_t n = chain.links.size();
   std::vector<cd> a1(n), a2(n);
   for (std::size_t k = 0; k < n; ++k) {
-    a1[k] = std::polar(1.0, chain.links[k].nominal_angle) * chain.links[k].joint_error->fourier_coefficient(1);
-    a2[k] = std::polar(1.0, 2 * chain.links[k].nominal_angle) * chain.links[k].joint_error->fourier_coefficient(2);
+    a1[k] = std::polar(1.0, chain.links[k].nominal_angle) *
+            chain.links[k].joint_error->fourier_coefficient(1);
+    a2[k] = std::polar(1.0, 2 * chain.links[k].nominal_angle) *
+            chain.links[k].joint_error->fourier_coefficient(2);
   }
   cd mean = 0.0, square = 0.0;
   double abs2 = 0.0;
@@ -275,9 +295,12 @@ TEST(PositionMoments, MatchAnIndependentDoubleSum) {
   EXPECT_TRUE(kinerr::testing::RelativelyNear(m.mean.y(), mean.imag(), kMomentTolerance, 1.0));
   const double total = abs2 - std::norm(mean);
   const cd d = square - mean * mean;
-  EXPECT_TRUE(kinerr::testing::RelativelyNear(m.covariance(0, 0), 0.5 * (total + d.real()), kMomentTolerance, total));
-  EXPECT_TRUE(kinerr::testing::RelativelyNear(m.covariance(1, 1), 0.5 * (total - d.real()), kMomentTolerance, total));
-  EXPECT_TRUE(kinerr::testing::RelativelyNear(m.covariance(0, 1), 0.5 * d.imag(), kMomentTolerance, total));
+  EXPECT_TRUE(kinerr::testing::RelativelyNear(m.covariance(0, 0), 0.5 * (total + d.real()),
+                                              kMomentTolerance, total));
+  EXPECT_TRUE(kinerr::testing::RelativelyNear(m.covariance(1, 1), 0.5 * (total - d.real()),
+                                              kMomentTolerance, total));
+  EXPECT_TRUE(
+      kinerr::testing::RelativelyNear(m.covariance(0, 1), 0.5 * d.imag(), kMomentTolerance, total));
 }
 
 TEST(PositionMoments, MatchSampleMomentsWithBaseAndTool) {
@@ -304,7 +327,8 @@ TEST(PositionMoments, MatchSampleMomentsWithBaseAndTool) {
   // Of a (co)variance: about sqrt(2 / N) relative for near-normal data; 6 of them.
   const double scale = m.covariance.trace();
   for (int i = 0; i < 2; ++i)
-    for (int j = 0; j < 2; ++j) EXPECT_NEAR(m.covariance(i, j), cov(i, j), 6.0 * std::sqrt(2.0 / kSamples) * scale);
+    for (int j = 0; j < 2; ++j)
+      EXPECT_NEAR(m.covariance(i, j), cov(i, j), 6.0 * std::sqrt(2.0 / kSamples) * scale);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -315,10 +339,13 @@ TEST(Resolution, ChoiceIsConvergedAgainstAFinerResolution) {
   const auto factors = factorize(chain);
   const GridDensity grid = window_grid(res, 60);
   const SE2SpectrumPlan plan(res.band_limit, res.quadrature);
-  const GridDensity chosen = SE2PositionDensity(plan, plan.position_row(factors), 2.0).on_grid(grid);
+  const GridDensity chosen =
+      SE2PositionDensity(plan, plan.position_row(factors), 2.0).on_grid(grid);
   const double p_max = res.quadrature.pmax();
-  const SE2SpectrumPlan fine(res.band_limit * 3 / 2 + 8,
-                             RadialQuadrature::gauss_legendre(1.4 * p_max, 2 * static_cast<int>(res.quadrature.size() / 20) + 2, 20));
+  const SE2SpectrumPlan fine(
+      res.band_limit * 3 / 2 + 8,
+      RadialQuadrature::gauss_legendre(1.4 * p_max,
+                                       2 * static_cast<int>(res.quadrature.size() / 20) + 2, 20));
   const GridDensity finer = SE2PositionDensity(fine, fine.position_row(factors), 2.0).on_grid(grid);
   // Measured: L1 = 1.5e-6 at tolerance 1e-6. 2e-5 still fails for a band limit 10 too small
   // (2.5e-3) or a p-range 20 % short (8e-5).
@@ -337,14 +364,15 @@ TEST(Resolution, RejectsBadToleranceAndChainsWithoutSpread) {
 /// Long chain against Monte Carlo: Fourier cell probabilities against histogram counts, on the
 /// resolution's window (40 x 40 cells) or, for a density with an edge at the reach, on 20 x 36
 /// polar cells out to the reach (no cell straddles the edge).
-void expect_long_chain_matches_monte_carlo(const SE2Chain& chain, std::uint64_t samples, std::uint64_t seed,
-                                           bool polar = false) {
+void expect_long_chain_matches_monte_carlo(const SE2Chain& chain, std::uint64_t samples,
+                                           std::uint64_t seed, bool polar = false) {
   const Resolution res = choose_resolution(chain, 1e-6);
   const auto factors = factorize(chain);
   const SE2SpectrumPlan plan(res.band_limit, res.quadrature);
   const SE2PositionDensity density(plan, plan.position_row(factors), 3.0 * chain.reach());
   const double dr = chain.reach() / 20.0;
-  std::vector<GridDensity> grids{polar ? make_polar_grid(0.5 * dr, dr, 20, 36, "m") : window_grid(res, 40)};
+  std::vector<GridDensity> grids{polar ? make_polar_grid(0.5 * dr, dr, 20, 36, "m")
+                                       : window_grid(res, 40)};
   const std::vector<double> probability = cell_probabilities(density, grids[0]);
   MonteCarloOptions options;
   options.samples = samples;
@@ -353,23 +381,26 @@ void expect_long_chain_matches_monte_carlo(const SE2Chain& chain, std::uint64_t 
   const ChiSquare chi = chi_square(grids[0], probability, samples);
   EXPECT_GT(chi.dof, 150.0);
   EXPECT_LT(chi.statistic, chi_square_limit(chi.dof)) << "dof " << chi.dof;
-  ::testing::Test::RecordProperty("chi_square", std::to_string(chi.statistic) + " / dof " + std::to_string(chi.dof));
+  ::testing::Test::RecordProperty(
+      "chi_square", std::to_string(chi.statistic) + " / dof " + std::to_string(chi.dof));
 }
 
 TEST(LongChainMarginal, HundredLinksMatchMonteCarlo) {
-  expect_long_chain_matches_monte_carlo(uniform_chain(100, 2 * deg, normal_joint(2 * deg)), 1'000'000, 101);
+  expect_long_chain_matches_monte_carlo(uniform_chain(100, 2 * deg, normal_joint(2 * deg)),
+                                        1'000'000, 101);
 }
 
 TEST(LongChainMarginal, ThousandLinksMatchMonteCarlo) {
-  expect_long_chain_matches_monte_carlo(uniform_chain(1000, 0.3 * deg, normal_joint(0.8 * deg)), 100'000, 1001);
+  expect_long_chain_matches_monte_carlo(uniform_chain(1000, 0.3 * deg, normal_joint(0.8 * deg)),
+                                        100'000, 1001);
 }
 
 TEST(WorkspaceDensity, TenLinkArmWithJointRangesMatchesMonteCarlo) {
   // Joint ranges [-30, 30] deg: uniform backlash of width 60 deg around the midpoint 0.
   // Stretched out, the arm reaches r = 1 only with every joint near 0: the density falls steeply
   // to an edge there, so the cells are polar, with the edge on a cell boundary.
-  expect_long_chain_matches_monte_carlo(uniform_chain(10, 0.0, std::make_shared<UniformBacklash>(60 * deg)),
-                                        1'000'000, 10, true);
+  expect_long_chain_matches_monte_carlo(
+      uniform_chain(10, 0.0, std::make_shared<UniformBacklash>(60 * deg)), 1'000'000, 10, true);
 }
 
 TEST(WorkspaceDensity, ThreeLinkArmWithFullRangeJointsMatchesMonteCarlo) {
