@@ -128,7 +128,7 @@ RunResult execute_run(const RunConfig& config) {
   if (config.brute_force)
     run_sampler("brute_force", [&](std::span<GridDensity> g) { brute_force(factors, g, *config.brute_force); });
   if (config.monte_carlo)
-    run_sampler("monte_carlo", [&](std::span<GridDensity> g) { monte_carlo(factors, g, *config.monte_carlo); });
+    run_sampler("monte_carlo", [&](std::span<GridDensity> g) { monte_carlo(config.chain, g, *config.monte_carlo); });
   return result;
 }
 

@@ -40,7 +40,8 @@ void bind_errors(py::module_& m) {
   invalid_input_type = new_exception(
       m, "InvalidInput",
       "A parameter or input that violates a documented rule (negative deviation, NaN, impossible "
-      "grid, ...).\n\nstr(e) reads 'FIELD: rule'; e.field names the offending field. A ValueError.",
+      "grid, ...).\n\nstr(e) reads 'FIELD: rule' (`kinerr run` prints it after the "
+      "configuration's file name); e.field names the offending field. A ValueError.",
       py::make_tuple(error, value_error));
   config_error_type = new_exception(
       m, "ConfigError",
