@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <initializer_list>
@@ -10,6 +11,7 @@
 #include <sstream>
 
 #include "kinerr/errors.hpp"
+#include "kinerr/joint_error_families.hpp"
 
 namespace kinerr {
 
@@ -158,9 +160,21 @@ SE2 parse_pose(const Field& f, const Units& units) {
 }
 
 SE2Link parse_link(const Field& f, const Units& units) {
-  f.expect_map({"length", "nominal_angle", "joint_error"});
+  f.expect_map({"length", "nominal_angle", "joint_error", "range"});
   SE2Link link;
   link.length = f.required("length").non_negative();
+  if (const Field range = f.child("range"); range.present()) {
+    // A joint range [min, max] (workspace densities): uniform over the range, i.e. nominal angle
+    // the midpoint and a uniform backlash of the range's width.
+    if (f.child("nominal_angle").present() || f.child("joint_error").present())
+      range.fail("a range sets the nominal angle and the joint error; give neither with it");
+    const auto [lo, hi] = range.interval();
+    const double width = (hi - lo) * units.angle_to_rad;
+    if (width > 2 * std::numbers::pi * (1.0 + 1e-12)) range.fail("spans more than a full turn");
+    link.nominal_angle = 0.5 * (lo + hi) * units.angle_to_rad;
+    link.joint_error = std::make_shared<UniformBacklash>(std::min(width, 2 * std::numbers::pi));
+    return link;
+  }
   link.nominal_angle = f.child("nominal_angle").number_or(0.0) * units.angle_to_rad;
   link.joint_error = parse_joint_error(f.child("joint_error"), units);
   return link;
@@ -224,7 +238,7 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
   config.source = source;
   const Field top(root, "", &config.source);
   if (!top.present()) throw ConfigError(source, "", "the file is empty");
-  top.expect_map({"name", "units", "chain", "fourier", "methods", "grids", "outputs"});
+  top.expect_map({"name", "units", "chain", "fourier", "methods", "grids", "outputs", "threads"});
   if (top.child("name").present()) config.name = top.child("name").text();
 
   Units units;
@@ -238,7 +252,15 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
   config.chain = parse_chain(top.required("chain"), units);
 
   if (const Field f = top.child("fourier"); f.present()) {
-    f.expect_map({"band_limit", "p_grid"});
+    f.expect_map({"band_limit", "p_grid", "resolution"});
+    if (const Field r = f.child("resolution"); r.present()) {
+      if (f.child("band_limit").present() || f.child("p_grid").present())
+        r.fail("chooses band_limit and p_grid itself; give neither with it");
+      r.expect_map({"tolerance"});
+      const double tolerance = r.required("tolerance").positive();
+      if (!(tolerance < 0.1)) r.child("tolerance").fail("must be < 0.1");
+      config.fourier_spec.resolution_tolerance = tolerance;
+    }
     if (f.child("band_limit").present())
       config.fourier_spec.band_limit = static_cast<int>(f.child("band_limit").integer(0, kMaxBandLimit));
     if (f.child("p_grid").present()) {
@@ -251,8 +273,12 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
   }
 
   if (const Field m = top.child("methods"); m.present()) {
-    m.expect_map({"fourier", "brute_force", "monte_carlo"});
+    m.expect_map({"fourier", "brute_force", "monte_carlo", "gaussian_first_order", "gaussian_second_order"});
     if (m.child("fourier").present()) config.fourier = m.child("fourier").boolean();
+    if (m.child("gaussian_first_order").present())
+      config.gaussian_first_order = m.child("gaussian_first_order").boolean();
+    if (m.child("gaussian_second_order").present())
+      config.gaussian_second_order = m.child("gaussian_second_order").boolean();
     if (const Field b = m.child("brute_force"); b.present()) {
       b.expect_map({"samples_per_joint"});
       BruteForceOptions options;
@@ -267,8 +293,14 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
       config.monte_carlo = options;
     }
   }
-  if (!config.fourier && !config.brute_force && !config.monte_carlo)
+  if (!config.fourier && !config.brute_force && !config.monte_carlo && !config.gaussian_first_order &&
+      !config.gaussian_second_order)
     top.child("methods").fail("enables no method");
+  if (top.child("threads").present()) {
+    config.threads = static_cast<int>(top.child("threads").integer(0, 4096));
+    if (config.monte_carlo) config.monte_carlo->threads = config.threads;
+    if (config.brute_force) config.brute_force->threads = config.threads;
+  }
 
   const Field grids = top.required("grids");
   grids.expect_map({"cartesian", "polar", "orientation", "full"});

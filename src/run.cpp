@@ -9,6 +9,8 @@
 #include "kinerr/errors.hpp"
 #include "kinerr/io.hpp"
 #include "kinerr/plot.hpp"
+#include "kinerr/se2_gaussian.hpp"
+#include "kinerr/se2_resolution.hpp"
 #include "kinerr/se2_sampling.hpp"
 #include "kinerr/se2_spectrum.hpp"
 #include "kinerr/se2_synthesis.hpp"
@@ -47,6 +49,8 @@ const char* method_title(const std::string& method) {
   if (method == "brute_force") return "Brute force";
   if (method == "monte_carlo") return "Monte Carlo";
   if (method == "exact") return "Exact";
+  if (method == "gaussian_first_order") return "Gaussian, first order";
+  if (method == "gaussian_second_order") return "Gaussian, second order";
   return "?";
 }
 
@@ -84,10 +88,16 @@ RunResult execute_run(const RunConfig& config) {
 
   if (config.fourier) {
     const auto start = Clock::now();
-    const SE2SpectrumPlan plan(config.fourier_spec.band_limit, config.fourier_spec.quadrature);
+    std::optional<Resolution> resolution;
+    if (config.fourier_spec.resolution_tolerance)
+      resolution = choose_resolution(config.chain, *config.fourier_spec.resolution_tolerance);
+    SE2SpectrumPlan plan = resolution ? SE2SpectrumPlan(resolution->band_limit, resolution->quadrature)
+                                      : SE2SpectrumPlan(config.fourier_spec.band_limit, config.fourier_spec.quadrature);
+    plan.set_threads(config.threads);
     nlohmann::json parameters{{"band_limit", plan.band_limit()},
                               {"p_grid", plan.quadrature().parameters},
                               {"chain", chain_json}};
+    if (resolution) parameters["resolution"] = resolution->rationale;
     auto& out = result.densities["fourier"];
     if (grids.count("polar") || grids.count("cartesian")) {
       const Eigen::MatrixXcd row = plan.position_row(factors);
@@ -129,6 +139,20 @@ RunResult execute_run(const RunConfig& config) {
     run_sampler("brute_force", [&](std::span<GridDensity> g) { brute_force(factors, g, *config.brute_force); });
   if (config.monte_carlo)
     run_sampler("monte_carlo", [&](std::span<GridDensity> g) { monte_carlo(config.chain, g, *config.monte_carlo); });
+  for (const GaussianOrder order : {GaussianOrder::first, GaussianOrder::second}) {
+    if (!(order == GaussianOrder::first ? config.gaussian_first_order : config.gaussian_second_order)) continue;
+    const auto start = Clock::now();
+    const std::string method = std::string("gaussian_") + to_string(order);
+    const SE2Gaussian gaussian = propagate_gaussian(factors, order);
+    for (const auto& [name, grid] : grids) {
+      GridDensity d = gaussian_density(gaussian, grid, config.threads);
+      d.method = method;
+      d.parameters["order"] = to_string(order);
+      d.parameters["chain"] = chain_json;
+      result.densities[method][name] = std::move(d);
+    }
+    result.seconds[method] = seconds_since(start);
+  }
   return result;
 }
 
@@ -159,12 +183,12 @@ std::string format_summary(const RunResult& result) {
   out << std::setprecision(4);
   out << "run '" << result.config.name << "': " << result.config.chain.links.size() << " links\n";
   for (const auto& [method, seconds] : result.seconds)
-    out << "  " << std::left << std::setw(12) << method << " time " << std::fixed << std::setprecision(1)
+    out << "  " << std::left << std::setw(22) << method << " time " << std::fixed << std::setprecision(1)
         << seconds * 1e3 << " ms\n" << std::defaultfloat << std::setprecision(4);
   for (const auto& [grid, entry] : cmp.items()) {
     out << "  grid " << grid << ":\n";
     for (const auto& [method, stats] : entry["methods"].items())
-      out << "    " << std::left << std::setw(12) << method << " mass " << stats["total_mass"].get<double>()
+      out << "    " << std::left << std::setw(22) << method << " mass " << stats["total_mass"].get<double>()
           << "  most negative " << stats["most_negative"].get<double>() << "\n";
     if (entry.contains("distances"))
       for (const auto& d : entry["distances"])
@@ -192,7 +216,8 @@ void write_run_outputs(const RunResult& result, const std::filesystem::path& dir
     figure.colorbar_label = "p(x, y) [1/" + config.chain.length_unit + "^2]";
     const SE2 base = config.chain.base;
     figure.circles.push_back({base.x(), base.y(), config.chain.reach(), "workspace r = " + std::to_string(config.chain.reach()).substr(0, 5)});
-    for (const std::string method : {"fourier", "brute_force", "monte_carlo"}) {
+    for (const std::string method :
+         {"fourier", "brute_force", "monte_carlo", "gaussian_first_order", "gaussian_second_order"}) {
       auto it = result.densities.find(method);
       if (it == result.densities.end()) continue;
       auto grid = it->second.find(config.cartesian ? "cartesian" : "polar");

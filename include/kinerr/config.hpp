@@ -32,6 +32,9 @@ struct FullGridSpec {
 struct FourierSpec {
   int band_limit = 10;
   RadialQuadrature quadrature = RadialQuadrature::paper_uniform(0.2, 300);
+  /// fourier.resolution.tolerance: band limit and p-grid from choose_resolution() (long chains)
+  /// instead of band_limit and quadrature.
+  std::optional<double> resolution_tolerance;
 };
 
 struct OutputSpec {
@@ -49,6 +52,10 @@ struct RunConfig {
   FourierSpec fourier_spec;
   std::optional<BruteForceOptions> brute_force;
   std::optional<MonteCarloOptions> monte_carlo;
+  bool gaussian_first_order = false;   ///< small-error Gaussian, adjoint compounding
+  bool gaussian_second_order = false;  ///< small-error Gaussian with the second-order BCH terms
+  /// Threads for every method (0: all cores); results do not depend on it.
+  int threads = 0;
   std::optional<CartesianGridSpec> cartesian;
   std::optional<PolarGridSpec> polar;
   std::optional<OrientationGridSpec> orientation;
