@@ -86,9 +86,10 @@ void bind_sampling(py::module_& m) {
       py::arg("threads") = 0,
       "Seeded Monte Carlo histograms (cell averages) of the end pose on `grids` (a GridDensity "
       "or a sequence; the templates are not modified, filled copies are returned in the same "
-      "form). `source` is an SE2Chain (fast path drawing joint errors directly) or a sequence of "
-      "SE2Factor (the path `execute_run` takes); both draw the same numbers, so the histograms "
-      "agree up to poses within rounding of a cell edge. Draws are made in blocks with one "
+      "form). `source` is an SE2Chain (the path `execute_run` takes: joint errors drawn directly "
+      "when the chain allows) or a sequence of SE2Factor; both draw the same numbers, so the "
+      "histograms agree up to poses within rounding of a cell edge. Draws are made in blocks with "
+      "one "
       "random stream each, so the result does not depend on `threads` (0: all hardware "
       "threads). Raises InvalidInput for samples == 0 or unsuitable grids, ResourceLimit past "
       "the library's limits.");

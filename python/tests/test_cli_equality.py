@@ -100,11 +100,11 @@ def test_building_blocks_equal_cli(cli_run, arm):
     full = kinerr.full_density(plan, plan.full_spectrum(arm), full_grid)
     assert np.array_equal(full.values, cli_arrays[("fourier", "full")])
 
-    # The samplers on the same grids, through the factor path `kinerr run` takes.
+    # The samplers on the same grids, as `kinerr run` calls them: brute force over the chain's
+    # factors, Monte Carlo through the chain (its direct joint draws).
     grids = [cartesian_grid, polar, kinerr.make_orientation_grid(36), full_grid]
-    factors = kinerr.factorize(arm)
-    brute = kinerr.brute_force(factors, grids, samples_per_factor=24)
-    mc = kinerr.monte_carlo(factors, grids, samples=200000, seed=1)
+    brute = kinerr.brute_force(kinerr.factorize(arm), grids, samples_per_factor=24)
+    mc = kinerr.monte_carlo(arm, grids, samples=200000, seed=1)
     for name, b, m in zip(("cartesian", "polar", "orientation", "full"), brute, mc):
         assert np.array_equal(b.values, cli_arrays[("brute_force", name)]), name
         assert np.array_equal(m.values, cli_arrays[("monte_carlo", name)]), name
