@@ -4,6 +4,7 @@
 #include <cmath>
 #include <initializer_list>
 #include <ios>
+#include <mutex>
 #include <numbers>
 #include <sstream>
 
@@ -26,6 +27,90 @@ std::string exact_text(std::initializer_list<double> values) {
   out << std::hexfloat;
   for (double v : values) out << v << ';';
   return out.str();
+}
+
+/// f(n) for n = -M..M (index n + M), computed once per band limit M and then shared by every
+/// thread (the first call for a band limit fills it under the lock).
+class BandTable {
+ public:
+  template <class Make>
+  std::shared_ptr<const std::vector<cd>> get(int band, Make&& make) const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (!values_ || band_ != band) {
+      auto values = std::make_shared<std::vector<cd>>(static_cast<std::size_t>(2 * band + 1));
+      for (int n = -band; n <= band; ++n) (*values)[static_cast<std::size_t>(n + band)] = make(n);
+      values_ = std::move(values);
+      band_ = band;
+    }
+    return values_;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  mutable std::shared_ptr<const std::vector<cd>> values_;
+  mutable int band_ = -1;
+};
+
+/// Two doubles (GCC/Clang vector extension; unaligned loads and stores).
+using Pair = double __attribute__((vector_size(16), aligned(8)));
+
+/// sum_re/im(i, c_out) = sum over live c with |c - c_out| <= width of re/im(i, c) J_{c - c_out}(i)
+/// for c_out = first..last (column-major, `nodes` rows; J column j + 2 band at bessel +
+/// (j + 2 band) stride). Four output columns and two nodes at a time, so that the partial sums
+/// stay in registers; each sum still runs over c in increasing order, as a plain loop would.
+void banded_toeplitz(const double* re, const double* im, const std::vector<char>& live, int lo, int hi,
+                     int width, const double* bessel, std::size_t stride, int band, std::size_t nodes,
+                     int first, int last, double* out_re, double* out_im) {
+  constexpr int kOutputs = 4;
+  // J column of order j at jcol[j + offset], a column of zeros outside the band.
+  const std::vector<double> zeros(nodes, 0.0);
+  const int offset = width + kOutputs;
+  std::vector<const double*> jcol(static_cast<std::size_t>(2 * offset + 1), zeros.data());
+  for (int j = -width; j <= width; ++j)
+    jcol[static_cast<std::size_t>(j + offset)] = bessel + static_cast<std::size_t>(j + 2 * band) * stride;
+  auto column = [&](int c, int c_out) { return jcol[static_cast<std::size_t>(c - c_out + offset)]; };
+  std::vector<int> active;
+  for (int c = lo; c <= hi; ++c)
+    if (live[static_cast<std::size_t>(c)]) active.push_back(c);
+  for (int c0 = first; c0 <= last; c0 += kOutputs) {
+    const int outputs = std::min(kOutputs, last - c0 + 1);
+    const int m_lo = c0 - width, m_hi = c0 + outputs - 1 + width;
+    const auto begin = std::lower_bound(active.begin(), active.end(), m_lo);
+    const auto end = std::upper_bound(active.begin(), active.end(), m_hi);
+    std::size_t k = 0;
+    if (outputs == kOutputs) {
+      for (; k + 2 <= nodes; k += 2) {
+        Pair ar[kOutputs] = {}, ai[kOutputs] = {};
+        for (auto it = begin; it != end; ++it) {
+          const int c = *it;
+          const Pair vr = *reinterpret_cast<const Pair*>(re + static_cast<std::size_t>(c) * nodes + k);
+          const Pair vi = *reinterpret_cast<const Pair*>(im + static_cast<std::size_t>(c) * nodes + k);
+          const double* const* j = jcol.data() + (c - c0 + offset);  // j[-q]: order c - c0 - q
+          for (int q = 0; q < kOutputs; ++q) {
+            const Pair jq = *reinterpret_cast<const Pair*>(j[-q] + k);
+            ar[q] += vr * jq;
+            ai[q] += vi * jq;
+          }
+        }
+        for (int q = 0; q < kOutputs; ++q) {
+          *reinterpret_cast<Pair*>(out_re + static_cast<std::size_t>(c0 + q) * nodes + k) = ar[q];
+          *reinterpret_cast<Pair*>(out_im + static_cast<std::size_t>(c0 + q) * nodes + k) = ai[q];
+        }
+      }
+    }
+    for (; k < nodes; ++k)  // the last odd node, or fewer than four outputs left
+      for (int q = 0; q < outputs; ++q) {
+        double ar = 0.0, ai = 0.0;
+        for (auto it = begin; it != end; ++it) {
+          const int c = *it;
+          const double j = column(c, c0 + q)[k];
+          ar += re[static_cast<std::size_t>(c) * nodes + k] * j;
+          ai += im[static_cast<std::size_t>(c) * nodes + k] * j;
+        }
+        out_re[static_cast<std::size_t>(c0 + q) * nodes + k] = ar;
+        out_im[static_cast<std::size_t>(c0 + q) * nodes + k] = ai;
+      }
+  }
 }
 
 /// R(theta0 + e), e ~ model. F(p) = diag(exp(i n theta0) c_n), independent of p.
@@ -59,7 +144,8 @@ class JointRotation final : public SE2Factor {
   }
   void apply_right_nodes(const SE2SpectrumPlan& plan, std::size_t, Eigen::MatrixXcd& rows) const override {
     const int m = plan.band_limit();
-    for (int n = -m; n <= m; ++n) rows.col(n + m) *= orientation_coefficient(n);
+    const auto c = coefficients_.get(m, [this](int n) { return orientation_coefficient(n); });
+    for (int n = -m; n <= m; ++n) rows.col(n + m) *= (*c)[static_cast<std::size_t>(n + m)];
   }
   double row_cost(const SE2SpectrumPlan& plan) const override { return 2.0 * plan.dimension(); }
   cd orientation_coefficient(int n) const override {
@@ -89,6 +175,7 @@ class JointRotation final : public SE2Factor {
  private:
   double nominal_angle_;
   AngleErrorModelPtr model_;
+  BandTable coefficients_;
 };
 
 /// A fixed element h. F(p) = U(h^{-1}, p) with entries
@@ -130,7 +217,9 @@ class FixedTransform final : public SE2Factor {
     // keep it short: orders |m - n| beyond the block's translation bandwidth have
     // |J_{m-n}(p_k r)| < kNegligibleBessel, and columns m whose entries are all below
     // kNegligibleRowEntry are dropped (rows are bounded by 1 in modulus, so either changes an
-    // entry by about 1e-18 at most).
+    // entry by about 1e-18 at most). Rows of real densities' spectra (the position row) have
+    // v_{-n} = (-1)^n conj(v_n), and so does v F: when the block's rows have it exactly, only
+    // n >= 0 is summed and the rest mirrored.
     const int band = plan.band_limit();
     const auto d = static_cast<int>(rows.cols());
     const auto nodes = static_cast<std::size_t>(rows.rows());
@@ -150,12 +239,14 @@ class FixedTransform final : public SE2Factor {
     const Eigen::MatrixXd& bessel = plan.translation_bessel_signed(r_);  // column j + 2M: J_j
     const auto stride = static_cast<std::size_t>(bessel.rows());
     const double* bessel_block = bessel.data() + first_node;
-    const cd alpha = cd(0.0, -1.0) * std::polar(1.0, -phi_);
+    // alpha = e^{-i (phi + pi/2)}: beta_m = e^{i m (theta - phi - pi/2)}, alpha^{-n} = e^{i n (phi + pi/2)}.
+    const double turn = phi_ + 0.5 * std::numbers::pi;
+    const auto betas = beta_.get(band, [&](int m) { return std::polar(1.0, m * (h_.theta() - turn)); });
+    const auto scales = scale_.get(band, [&](int n) { return std::polar(1.0, n * turn); });
     std::vector<double> re(static_cast<std::size_t>(d) * nodes), im(re.size());
     for (int c = lo; c <= hi; ++c) {
       if (!live[static_cast<std::size_t>(c)]) continue;
-      const int m = c - band;
-      const cd beta = std::pow(alpha, m) * std::polar(1.0, m * h_.theta());
+      const cd beta = (*betas)[static_cast<std::size_t>(c)];
       double* r_col = re.data() + static_cast<std::size_t>(c) * nodes;
       double* i_col = im.data() + static_cast<std::size_t>(c) * nodes;
       for (std::size_t i = 0; i < nodes; ++i) {
@@ -164,27 +255,36 @@ class FixedTransform final : public SE2Factor {
         i_col[i] = v.imag();
       }
     }
+    bool symmetric = lo + hi == 2 * band;
+    for (int n = 1; symmetric && n <= hi - band; ++n) {
+      const double sign = n % 2 ? -1.0 : 1.0;
+      for (std::size_t i = 0; i < nodes && symmetric; ++i) {
+        const cd plus = rows(static_cast<Eigen::Index>(i), band + n), minus = rows(static_cast<Eigen::Index>(i), band - n);
+        symmetric = minus.real() == sign * plus.real() && minus.imag() == -sign * plus.imag();
+      }
+    }
     const int out_lo = std::max(0, lo - width), out_hi = std::min(d - 1, hi + width);
     rows.leftCols(out_lo).setZero();
     rows.rightCols(d - 1 - out_hi).setZero();
-    std::vector<double> sum_re(nodes), sum_im(nodes);
-    for (int c_out = out_lo; c_out <= out_hi; ++c_out) {
-      std::fill(sum_re.begin(), sum_re.end(), 0.0);
-      std::fill(sum_im.begin(), sum_im.end(), 0.0);
-      for (int c = std::max(lo, c_out - width); c <= std::min(hi, c_out + width); ++c) {
-        if (!live[static_cast<std::size_t>(c)]) continue;
-        const double* j = bessel_block + static_cast<std::size_t>(c - c_out + 2 * band) * stride;
-        const double* r_col = re.data() + static_cast<std::size_t>(c) * nodes;
-        const double* i_col = im.data() + static_cast<std::size_t>(c) * nodes;
+    const int first = symmetric ? std::max(out_lo, band) : out_lo;
+    std::vector<double> sum_re(re.size()), sum_im(re.size());
+    banded_toeplitz(re.data(), im.data(), live, lo, hi, width, bessel_block, stride, band, nodes, first,
+                    out_hi, sum_re.data(), sum_im.data());
+    for (int c_out = first; c_out <= out_hi; ++c_out) {
+      const cd scale = (*scales)[static_cast<std::size_t>(c_out)];
+      const double* r_col = sum_re.data() + static_cast<std::size_t>(c_out) * nodes;
+      const double* i_col = sum_im.data() + static_cast<std::size_t>(c_out) * nodes;
+      for (std::size_t i = 0; i < nodes; ++i)
+        rows(static_cast<Eigen::Index>(i), c_out) = cd(r_col[i], i_col[i]) * scale;
+    }
+    if (symmetric)
+      for (int n = 1; n <= out_hi - band; ++n) {
+        const double sign = n % 2 ? -1.0 : 1.0;
         for (std::size_t i = 0; i < nodes; ++i) {
-          sum_re[i] += r_col[i] * j[i];
-          sum_im[i] += i_col[i] * j[i];
+          const cd v = rows(static_cast<Eigen::Index>(i), band + n);
+          rows(static_cast<Eigen::Index>(i), band - n) = cd(sign * v.real(), -sign * v.imag());
         }
       }
-      const cd scale = std::pow(alpha, -(c_out - band));
-      for (std::size_t i = 0; i < nodes; ++i)
-        rows(static_cast<Eigen::Index>(i), c_out) = cd(sum_re[i], sum_im[i]) * scale;
-    }
   }
   double row_cost(const SE2SpectrumPlan& plan) const override {
     const double d = plan.dimension();
@@ -203,6 +303,7 @@ class FixedTransform final : public SE2Factor {
  private:
   SE2 h_;
   double r_, phi_;
+  BandTable beta_, scale_;
 };
 
 void require_finite(double value, const std::string& field) {
