@@ -434,7 +434,11 @@ double resolve_bandwidth(const std::vector<double>& samples, double bandwidth) {
   }
   if (!std::isfinite(bandwidth)) throw InvalidInput("empirical.bandwidth", "must be finite");
   const double h = EmpiricalAngleError::silverman_bandwidth(samples);
-  if (!(h > 0.0))
+  // Identical values give a resultant length of 1 only up to rounding, so test distinctness
+  // directly rather than trusting h > 0.
+  const bool all_equal = std::all_of(samples.begin(), samples.end(),
+                                     [&](double s) { return s == samples.front(); });
+  if (all_equal || !(h > 0.0))
     throw InvalidInput(
         "empirical.bandwidth",
         "Silverman's rule needs at least two distinct measured values; give a bandwidth");
