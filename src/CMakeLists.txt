@@ -10,6 +10,7 @@ add_library(kinerr
   plot.cpp
   run.cpp
   se2_chain.cpp
+  se2_accuracy.cpp
   se2_exact.cpp
   se2_gaussian.cpp
   se2_link_error.cpp

@@ -1,0 +1,105 @@
+// Error control of the Fourier position density (include/kinerr/se2_accuracy.hpp,
+// controlled_position()): on every case the true L1 error, against the exact reference or a run
+// at 8 x p_max with a larger band limit, lies below the reported estimate and not more than 10x
+// below it.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <memory>
+#include <numbers>
+#include <vector>
+
+#include "kinerr/errors.hpp"
+#include "kinerr/joint_error_families.hpp"
+#include "kinerr/se2_accuracy.hpp"
+#include "kinerr/se2_exact.hpp"
+#include "kinerr/se2_link_error.hpp"
+
+namespace {
+
+using kinerr::AccuracyOptions;
+using kinerr::SE2;
+using kinerr::SE2AccuratePosition;
+using kinerr::SE2Chain;
+using kinerr::SE2ExactDensity;
+
+constexpr double pi = std::numbers::pi;
+constexpr double deg = pi / 180.0;
+
+kinerr::AngleErrorModelPtr wn(double stddev_deg) {
+  return std::make_shared<kinerr::WrappedNormal>(kinerr::WrappedNormal::standard(stddev_deg * deg));
+}
+
+SE2Chain general_arm() {
+  SE2Chain chain;
+  chain.base = SE2(0.3, -0.2, 20 * deg);
+  chain.tool = SE2(0.1, 0.05, 15 * deg);
+  chain.links = {{0.8, 25 * deg, wn(30)},
+                 {0.5, -40 * deg, nullptr},
+                 {0.6, 60 * deg, std::make_shared<kinerr::VonMises>(4.0)},
+                 {0.45, 10 * deg, wn(35)}};
+  return chain;
+}
+
+SE2Chain five_link_arm() {
+  SE2Chain chain;
+  for (int i = 0; i < 5; ++i) chain.links.push_back({0.5, 20 * deg, wn(20)});
+  return chain;
+}
+
+// ----- error control ---------------------------------------------------------------------------
+struct ControlCase {
+  const char* name;
+  SE2Chain chain;
+  double tolerance;
+  bool exact_truth;  // else a run at 8 p_max with a larger band limit
+  double max_p_max = 20000.0;
+};
+
+TEST(ErrorControl, EstimateHoldsAndIsWithinTenTimesTheTrueError) {
+  SE2Chain length_error = kinerr::paper_chain(0.1, 3);
+  length_error.links[1].length_error = std::make_shared<kinerr::NormalLengthError>(0.02);
+  SE2Chain hard_two;  // stretched nominal pose: inverse-square-root boundary, slow convergence
+  hard_two.links = {{0.7, 20 * deg, wn(25)}, {0.4, 10 * deg, wn(15)}};
+  const std::vector<ControlCase> cases = {
+      {"paper sigma2 0.1", kinerr::paper_chain(0.1, 3), 1e-3, true},
+      {"paper sigma2 0.3", kinerr::paper_chain(0.3, 3), 1e-5, true},
+      {"general 3R", general_arm(), 1e-4, true},
+      {"2R, stretched", hard_two, 1e-2, true, 1500.0},
+      {"5R", five_link_arm(), 1e-4, false},
+      {"link length error", length_error, 1e-3, false},
+  };
+  for (const ControlCase& c : cases) {
+    const kinerr::ControlledPosition result =
+        kinerr::controlled_position(c.chain, c.tolerance, c.max_p_max);
+    const auto& res = result.resolution;
+    double truth;
+    if (c.exact_truth) {
+      const SE2ExactDensity exact(c.chain, kinerr::ExactOptions{1e-9, 0});
+      truth = result.density->l1_distance_to(
+          [&](double x, double y) { return exact.position(x, y); }, 8, 48);
+    } else {
+      AccuracyOptions finer = res.options;
+      finer.p_max *= 8.0;
+      finer.band_limit += 8;
+      truth = result.density->l1_distance(SE2AccuratePosition(c.chain, finer));
+    }
+    std::printf(
+        "  %-18s tol %.0e: M %d, p_max %.0f, estimate %.3e, true %.3e, true/estimate %.2f%s\n",
+        c.name, c.tolerance, res.options.band_limit, res.options.p_max, res.error_estimate, truth,
+        truth / res.error_estimate, res.reached ? "" : " (tolerance not reached)");
+    EXPECT_LE(truth, res.error_estimate) << c.name;
+    EXPECT_GE(truth, 0.1 * res.error_estimate) << c.name;
+    EXPECT_EQ(res.reached, res.error_estimate <= c.tolerance) << c.name;
+  }
+}
+
+TEST(ErrorControl, RefusesToleranceOutOfRange) {
+  EXPECT_THROW(kinerr::controlled_position(kinerr::paper_chain(0.1, 3), 0.0), kinerr::InvalidInput);
+  EXPECT_THROW(kinerr::controlled_position(kinerr::paper_chain(0.1, 3), 0.9), kinerr::InvalidInput);
+  AccuracyOptions bad;
+  bad.p_max = -1.0;
+  EXPECT_THROW(SE2AccuratePosition(kinerr::paper_chain(0.1, 3), bad), kinerr::InvalidInput);
+}
+
+}  // namespace
