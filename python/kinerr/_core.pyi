@@ -568,7 +568,13 @@ class FourierSpec:
 
     band_limit: int
     quadrature: RadialQuadrature
-    def __init__(self, band_limit: int = 10, quadrature: RadialQuadrature = ...) -> None: ...
+    resolution_tolerance: float | None
+    def __init__(
+        self,
+        band_limit: int = 10,
+        quadrature: RadialQuadrature = ...,
+        resolution_tolerance: float | None = None,
+    ) -> None: ...
 
 class OutputSpec:
     """outputs: which files write_run_outputs() writes."""
@@ -589,6 +595,9 @@ class RunConfig:
     fourier_spec: FourierSpec
     brute_force: BruteForceOptions | None
     monte_carlo: MonteCarloOptions | None
+    gaussian_first_order: bool
+    gaussian_second_order: bool
+    threads: int
     cartesian: CartesianGridSpec | None
     polar: PolarGridSpec | None
     orientation: OrientationGridSpec | None

@@ -68,14 +68,23 @@ void bind_run(py::module_& m) {
       .def_readwrite("theta_count", &FullGridSpec::theta_count,
                      "Orientation cells over [-pi, pi).");
   py::class_<FourierSpec>(m, "FourierSpec", "fourier: band limit and p-grid of a configuration.")
-      .def(py::init([](int band_limit, const RadialQuadrature& quadrature) {
-             return FourierSpec{band_limit, quadrature};
+      .def(py::init([](int band_limit, const RadialQuadrature& quadrature,
+                       std::optional<double> resolution_tolerance) {
+             FourierSpec spec;
+             spec.band_limit = band_limit;
+             spec.quadrature = quadrature;
+             spec.resolution_tolerance = resolution_tolerance;
+             return spec;
            }),
            py::arg("band_limit") = 10,
            py::arg("quadrature") = RadialQuadrature::paper_uniform(0.2, 300),
-           "Band limit M and p-grid rule.")
+           py::arg("resolution_tolerance") = py::none(),
+           "Band limit M and p-grid rule, or a tolerance from which the run chooses both.")
       .def_readwrite("band_limit", &FourierSpec::band_limit, "M: |m|, |n| <= M.")
-      .def_readwrite("quadrature", &FourierSpec::quadrature, "The p-grid rule.");
+      .def_readwrite("quadrature", &FourierSpec::quadrature, "The p-grid rule.")
+      .def_readwrite("resolution_tolerance", &FourierSpec::resolution_tolerance,
+                     "fourier.resolution.tolerance: if set, the band limit and p-grid come from "
+                     "choose_resolution() instead of band_limit and quadrature; None otherwise.");
   py::class_<OutputSpec>(m, "OutputSpec", "outputs: which files write_run_outputs() writes.")
       .def(py::init([](bool npy, bool png, bool report) {
              return OutputSpec{npy, png, report};
@@ -101,6 +110,12 @@ void bind_run(py::module_& m) {
       .def_readwrite("fourier_spec", &RunConfig::fourier_spec, "Band limit and p-grid.")
       .def_readwrite("brute_force", &RunConfig::brute_force, "BruteForceOptions or None.")
       .def_readwrite("monte_carlo", &RunConfig::monte_carlo, "MonteCarloOptions or None.")
+      .def_readwrite("gaussian_first_order", &RunConfig::gaussian_first_order,
+                     "Whether the small-error Gaussian (adjoint compounding) runs.")
+      .def_readwrite("gaussian_second_order", &RunConfig::gaussian_second_order,
+                     "Whether the small-error Gaussian with second-order BCH terms runs.")
+      .def_readwrite("threads", &RunConfig::threads,
+                     "Threads for every method (0: all cores); results do not depend on it.")
       .def_readwrite("cartesian", &RunConfig::cartesian, "CartesianGridSpec or None.")
       .def_readwrite("polar", &RunConfig::polar, "PolarGridSpec or None.")
       .def_readwrite("orientation", &RunConfig::orientation, "OrientationGridSpec or None.")
@@ -120,7 +135,8 @@ void bind_run(py::module_& m) {
       .def_readonly("config", &RunResult::config, "The configuration that was run.")
       .def_property_readonly("densities", &result_densities,
                              "{method: {grid: GridDensity}}, method in fourier, brute_force, "
-                             "monte_carlo, grid in cartesian, polar, orientation, full. The "
+                             "monte_carlo, gaussian_first_order, gaussian_second_order, grid in "
+                             "cartesian, polar, orientation, full. The "
                              "densities are views into the result (no copies).")
       .def(
           "density",

@@ -100,7 +100,7 @@ def test_paper_run_config_and_files(source_dir):
 
 def test_config_errors_name_the_field():
     cases = {
-        "chain: {links: []}\ngrids: {orientation: {count: 8}}\n": "chain.links",
+        "units: {length: m, angle: deg}\nchain: {links: []}\ngrids: {orientation: {count: 8}}\n": "chain.links",
         CONFIG.replace("stddev: 25}", "stddev: -25}"): "chain.links[0].joint_error.stddev",
         CONFIG.replace("band_limit: 16", "band_limit: 1000"): "fourier.band_limit",
     }
@@ -108,3 +108,17 @@ def test_config_errors_name_the_field():
         with pytest.raises(kinerr.ConfigError) as raised:
             kinerr.parse_run_config(text, "arm.yaml")
         assert str(raised.value).startswith(f"arm.yaml: {field}"), str(raised.value)
+
+
+def test_newer_configuration_keys():
+    text = CONFIG.replace("  band_limit: 16\n  p_grid: {rule: gauss_legendre, p_max: 1.0, panels: 40, order: 10}\n",
+                          "  resolution: {tolerance: 0.001}\n")
+    text = text.replace("  fourier: true\n", "  fourier: true\n  gaussian_first_order: true\n")
+    text += "threads: 2\n"
+    config = kinerr.parse_run_config(text, "arm.yaml")
+    assert config.fourier_spec.resolution_tolerance == 0.001
+    assert config.gaussian_first_order and not config.gaussian_second_order
+    assert config.threads == 2
+    assert kinerr.parse_run_config(CONFIG).fourier_spec.resolution_tolerance is None
+    spec = kinerr.FourierSpec(resolution_tolerance=0.01)
+    assert spec.resolution_tolerance == 0.01 and spec.band_limit == 10

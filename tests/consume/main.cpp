@@ -10,6 +10,7 @@
 // The arm as `kinerr run` reads it (docs/config.md).
 constexpr const char* kArm = R"(
 name: paper-sigma2-0.1
+units: {length: m, angle: deg}
 chain:
   links:
     - {length: 1, nominal_angle: 30, joint_error: {family: wrapped_normal_paper_eq9, sigma2: 0.1}}
