@@ -186,7 +186,7 @@ Resolution choose_resolution(const SE2Chain& chain, double tolerance) {
     return row.cwiseAbs().maxCoeff();
   };
   constexpr double kProbeGrowth = 1.25;
-  constexpr int kMaxProbes = 40;
+  constexpr int kMaxProbes = 25;  // p_max up to 265 p_gauss
   double p_max = p_gauss;
   nlohmann::json probes = nlohmann::json::array();
   double magnitude = row_magnitude(p_max);

@@ -226,9 +226,10 @@ namespace {
 
 /// Nodes per block of position_row(): fixed, so the work split never depends on the thread count.
 constexpr std::size_t kNodeBlock = 32;
-/// Eigen's complex matrix products run this many times faster per multiply-add than the
-/// column-wise row products (measured, bench_long_chains), which the cost model accounts for.
-constexpr double kMatrixProductSpeedup = 2.0;
+/// Speed of Eigen's complex matrix products per estimated multiply-add relative to the row
+/// products' (measured 0.69 at M = 8 and 0.72 at M = 32 for 1000 links, BM_RunPowersPositionRow:
+/// without AVX the complex products need shuffles); the cost model divides by it.
+constexpr double kMatrixProductSpeedup = 0.7;
 
 /// B = F_{begin+period-1} ... F_begin at node k.
 Eigen::MatrixXcd block_matrix(const SE2SpectrumPlan& plan, std::span<const SE2FactorPtr> factors,
