@@ -2,6 +2,7 @@
 // code here, once: 2 for bad input (configuration, parameters, limits), 1 for anything else.
 #include <CLI/CLI.hpp>
 
+#include <chrono>
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
@@ -12,6 +13,7 @@
 #include "kinerr/io.hpp"
 #include "kinerr/plot.hpp"
 #include "kinerr/run.hpp"
+#include "kinerr/se2_exact.hpp"
 
 namespace {
 
@@ -29,8 +31,10 @@ int run_paper(const std::filesystem::path& out_dir) {
   table << "Paper section 4: 3 links, L = 1, theta0 = 30 deg, eq. 9 convention, M = 10, "
            "p_k = 0.2k (k = 1..300)\n"
            "Cartesian grid [-3.2, 3.2]^2, 160 x 160 cells; Fourier = point values at cell centres, "
-           "brute force (60^3 quantile poses) and Monte Carlo (1e7) = cell averages\n\n";
-  table << "sigma2  method        time [ms]   mass     most neg.   L1 vs brute  TV vs brute  L1 vs MC\n";
+           "brute force (60^3 quantile poses) and Monte Carlo (1e7) = cell averages; exact = the "
+           "change-of-variables reference (se2_exact.hpp), compared as point values with Fourier and as "
+           "cell averages (3 x 3 sub-cell midpoints) with brute force and Monte Carlo\n\n";
+  table << "sigma2  method        time [ms]   mass     most neg.   L1 vs brute  TV vs brute  L1 vs MC  L1 vs exact\n";
   nlohmann::json report;
   for (const Case c : {Case{0.1, "figure2"}, Case{0.3, "figure3"}}) {
     const kinerr::RunConfig config = kinerr::paper_run_config(c.sigma2);
@@ -44,12 +48,36 @@ int run_paper(const std::filesystem::path& out_dir) {
     const auto& fourier = result.densities.at("fourier").at("cartesian");
     const auto& brute = result.densities.at("brute_force").at("cartesian");
     const auto& mc = result.densities.at("monte_carlo").at("cartesian");
+    // The exact reference: point values on the grid, and cell averages from 3 x 3 sub-cells.
+    const auto exact_start = std::chrono::steady_clock::now();
+    const kinerr::SE2ExactDensity exact_density(config.chain);
+    const kinerr::GridDensity exact = exact_density.on_grid(fourier);
+    const double exact_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - exact_start).count();
+    kinerr::GridDensity fine = exact;
+    for (auto& axis : fine.axes) {
+      axis.start -= axis.step / 3.0;
+      axis.step /= 3.0;
+      axis.count *= 3;
+    }
+    fine = exact_density.on_grid(fine);
+    kinerr::GridDensity exact_cells = exact;
+    exact_cells.sampling = "cell averages (3 x 3 sub-cell midpoints)";
+    const std::size_t ny = exact.axes[1].count;
+    for (std::size_t i = 0; i < exact.axes[0].count; ++i)
+      for (std::size_t j = 0; j < ny; ++j) {
+        double sum = 0.0;
+        for (std::size_t a = 0; a < 3; ++a)
+          for (std::size_t b = 0; b < 3; ++b) sum += fine.values[(3 * i + a) * (3 * ny) + 3 * j + b];
+        exact_cells.values[i * ny + j] = sum / 9.0;
+      }
     kinerr::DensityFigure figure;
     std::ostringstream title;
     title << "Marginal error density p(x, y), σ² = " << c.sigma2 << " (paper Fig. "
           << (c.sigma2 < 0.2 ? 2 : 3) << ")";
     figure.title = title.str();
-    figure.panels = {{&fourier, "Fourier propagation (M = 10)"}, {&brute, "Brute force (60^3)"}};
+    figure.panels = {{&fourier, "Fourier propagation (M = 10)"}, {&brute, "Brute force (60^3)"},
+                     {&exact, "Exact (change of variables)"}};
     figure.circles = {{0.0, 0.0, 3.0, "workspace r = 3L"}};
     figure.colorbar_label = "p(x, y)";
     const auto png = out_dir / (std::string(c.figure) + "-sigma2-" + (c.sigma2 < 0.2 ? "0.1" : "0.3") + ".png");
@@ -69,10 +97,23 @@ int run_paper(const std::filesystem::path& out_dir) {
       }
       if (method != "monte_carlo") table << std::setw(10) << kinerr::l1_distance(d, mc);
       else table << std::setw(10) << "-";
+      table << std::setw(13) << kinerr::l1_distance(d, method == "fourier" ? exact : exact_cells);
       table << "\n";
     }
+    const double exact_vs_brute = kinerr::l1_distance(exact_cells, brute);
+    table << std::setprecision(1) << std::setw(6) << c.sigma2 << "  " << std::left << std::setw(12) << "exact"
+          << std::right << std::setw(11) << exact_seconds * 1e3 << std::setw(10) << std::setprecision(4)
+          << kinerr::total_mass(exact) << std::setw(12) << kinerr::most_negative(exact) << std::setw(13)
+          << exact_vs_brute << std::setw(13) << 0.5 * exact_vs_brute << std::setw(10)
+          << kinerr::l1_distance(exact_cells, mc) << std::setw(13) << "-" << "\n";
+    kinerr::write_density(out_dir / (config.name + "-exact-cartesian"), exact,
+                          {{"run", config.name}, {"grid_name", "cartesian"}});
     report[config.name] = {{"seconds", result.seconds}, {"comparison", kinerr::compare_methods(result)},
-                           {"figure", png.filename().string()}};
+                           {"figure", png.filename().string()},
+                           {"exact", {{"seconds", exact_seconds},
+                                      {"l1_fourier_point_values", kinerr::l1_distance(fourier, exact)},
+                                      {"l1_brute_force_cell_averages", exact_vs_brute},
+                                      {"l1_monte_carlo_cell_averages", kinerr::l1_distance(mc, exact_cells)}}}};
   }
   table << "\nFigures and densities written to " << out_dir.string() << "\n";
   kinerr::write_file_atomically(out_dir / "paper-report.json", report.dump(2) + "\n");

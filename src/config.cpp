@@ -30,6 +30,7 @@ class Field {
     throw ConfigError(*source_, where, problem);
   }
   bool present() const { return node_.IsDefined() && !node_.IsNull(); }
+  bool is_map() const { return node_.IsMap(); }
   const std::string& path() const { return path_; }
 
   Field child(const std::string& key) const {
@@ -210,6 +211,50 @@ RadialQuadrature parse_p_grid(const Field& f) {
                                  : RadialQuadrature::trapezoid(step, count);
 }
 
+/// fourier.tolerance, p_max, window, singular_terms, clamp_support, nonnegative (docs/config.md,
+/// se2_accuracy.hpp); after band_limit and p_grid, whose rule a window tapers.
+void parse_fourier_accuracy(const Field& f, FourierSpec& spec) {
+  FourierAccuracySpec& a = spec.accuracy;
+  if (const Field t = f.child("tolerance"); t.present()) {
+    for (const char* other : {"band_limit", "p_grid", "p_max", "resolution", "window"})
+      if (f.child(other).present()) t.fail(std::string("chooses the resolution itself; give no ") + other + " with it");
+    const double tolerance = t.positive();
+    if (!(tolerance >= 1e-10 && tolerance <= 0.5)) t.fail("must lie in [1e-10, 0.5]");
+    a.tolerance = tolerance;
+  }
+  if (const Field p = f.child("p_max"); p.present()) {
+    for (const char* other : {"p_grid", "resolution"})
+      if (f.child(other).present()) p.fail(std::string("selects the accurate path, which builds its own p-rule; give no ") + other + " with it");
+    a.p_max = p.positive();
+  }
+  if (const Field w = f.child("window"); w.present()) {
+    const std::initializer_list<const char*> kinds = {"none", "hann", "exponential", "erfc"};
+    RadialWindow window;
+    try {
+      if (w.is_map()) {
+        w.expect_map({"kind", "alpha", "order", "centre", "width"});
+        window = RadialWindow::named(w.required("kind").choice(kinds));
+        window.alpha = w.child("alpha").number_or(window.alpha);
+        window.order = w.child("order").number_or(window.order);
+        window.centre = w.child("centre").number_or(window.centre);
+        window.width = w.child("width").number_or(window.width);
+      } else {
+        window = RadialWindow::named(w.choice(kinds));
+      }
+      window.validate();
+      if (!a.accurate()) spec.quadrature = apply_window(spec.quadrature, window);
+    } catch (const InvalidInput& e) {
+      w.fail(e.what());
+    }
+    a.window = window;
+  }
+  for (const char* key : {"singular_terms", "clamp_support"})
+    if (f.child(key).present() && !a.accurate()) f.child(key).fail("applies to the accurate path: give p_max or tolerance");
+  if (f.child("singular_terms").present()) a.singular_terms = f.child("singular_terms").boolean();
+  if (f.child("clamp_support").present()) a.clamp_support = f.child("clamp_support").boolean();
+  if (f.child("nonnegative").present()) a.nonnegative = f.child("nonnegative").boolean();
+}
+
 /// The plane part of a grid; the caller has checked the keys.
 CartesianGridSpec parse_plane(const Field& f) {
   CartesianGridSpec g;
@@ -252,7 +297,8 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
   config.chain = parse_chain(top.required("chain"), units);
 
   if (const Field f = top.child("fourier"); f.present()) {
-    f.expect_map({"band_limit", "p_grid", "resolution"});
+    f.expect_map({"band_limit", "p_grid", "resolution", "tolerance", "p_max", "window", "singular_terms", "clamp_support",
+                  "nonnegative"});
     if (const Field r = f.child("resolution"); r.present()) {
       if (f.child("band_limit").present() || f.child("p_grid").present())
         r.fail("chooses band_limit and p_grid itself; give neither with it");
@@ -270,11 +316,13 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
         f.child("p_grid").fail(e.what());
       }
     }
+    parse_fourier_accuracy(f, config.fourier_spec);
   }
 
   if (const Field m = top.child("methods"); m.present()) {
-    m.expect_map({"fourier", "brute_force", "monte_carlo", "gaussian_first_order", "gaussian_second_order"});
+    m.expect_map({"fourier", "brute_force", "monte_carlo", "gaussian_first_order", "gaussian_second_order", "exact"});
     if (m.child("fourier").present()) config.fourier = m.child("fourier").boolean();
+    if (m.child("exact").present()) config.exact = m.child("exact").boolean();
     if (m.child("gaussian_first_order").present())
       config.gaussian_first_order = m.child("gaussian_first_order").boolean();
     if (m.child("gaussian_second_order").present())
@@ -294,7 +342,7 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     }
   }
   if (!config.fourier && !config.brute_force && !config.monte_carlo && !config.gaussian_first_order &&
-      !config.gaussian_second_order)
+      !config.gaussian_second_order && !config.exact)
     top.child("methods").fail("enables no method");
   if (top.child("threads").present()) {
     config.threads = static_cast<int>(top.child("threads").integer(0, 4096));

@@ -9,6 +9,8 @@
 #include "kinerr/errors.hpp"
 #include "kinerr/io.hpp"
 #include "kinerr/plot.hpp"
+#include "kinerr/se2_accuracy.hpp"
+#include "kinerr/se2_exact.hpp"
 #include "kinerr/se2_gaussian.hpp"
 #include "kinerr/se2_resolution.hpp"
 #include "kinerr/se2_sampling.hpp"
@@ -52,6 +54,19 @@ const char* method_title(const std::string& method) {
   if (method == "gaussian_first_order") return "Gaussian, first order";
   if (method == "gaussian_second_order") return "Gaussian, second order";
   return "?";
+}
+
+/// The tolerance mode's error estimate (fourier.tolerance), without its search log; null if none.
+nlohmann::json fourier_error_estimate(const RunResult& result) {
+  const auto it = result.densities.find("fourier");
+  if (it == result.densities.end()) return nullptr;
+  for (const auto& [grid, density] : it->second)
+    if (density.parameters.contains("error_estimate")) {
+      nlohmann::json estimate = density.parameters["error_estimate"];
+      estimate.erase("rationale");
+      return estimate;
+    }
+  return nullptr;
 }
 
 }  // namespace
@@ -99,7 +114,11 @@ RunResult execute_run(const RunConfig& config) {
                               {"chain", chain_json}};
     if (resolution) parameters["resolution"] = resolution->rationale;
     auto& out = result.densities["fourier"];
-    if (grids.count("polar") || grids.count("cartesian")) {
+    const FourierAccuracySpec& accuracy = config.fourier_spec.accuracy;
+    if (accuracy.accurate()) {
+      // fourier.tolerance / p_max: the accurate position path (se2_accuracy.hpp).
+      parameters["accuracy"] = accurate_position_densities(config.chain, plan.band_limit(), accuracy, grids, out);
+    } else if (grids.count("polar") || grids.count("cartesian")) {
       const Eigen::MatrixXcd row = plan.position_row(factors);
       if (grids.count("polar")) out["polar"] = SE2PolarSynthesis(plan, grids.at("polar")).execute(row);
       if (grids.count("cartesian")) {
@@ -116,6 +135,9 @@ RunResult execute_run(const RunConfig& config) {
       const auto spectrum = plan.full_spectrum(factors);
       out["full"] = full_density(plan, spectrum, grids.at("full"));
     }
+    if (accuracy.nonnegative && !accuracy.accurate())
+      for (const char* name : {"cartesian", "polar"})
+        if (out.count(name)) out[name] = clip_and_renormalise(out[name]);
     for (auto& [name, density] : out) density.parameters.update(parameters);
     result.seconds["fourier"] = seconds_since(start);
   }
@@ -135,6 +157,19 @@ RunResult execute_run(const RunConfig& config) {
     }
     result.seconds[method] = seconds_since(start);
   };
+  if (config.exact) {
+    const auto start = Clock::now();
+    ExactOptions options;
+    options.threads = config.threads;
+    const SE2ExactDensity exact(config.chain, options);
+    for (const auto& [name, grid] : grids) {
+      if (name == "full" && !exact.has_full_density()) continue;
+      GridDensity d = exact.on_grid(grid);
+      d.parameters["chain"] = chain_json;
+      result.densities["exact"][name] = std::move(d);
+    }
+    result.seconds["exact"] = seconds_since(start);
+  }
   if (config.brute_force)
     run_sampler("brute_force", [&](std::span<GridDensity> g) { brute_force(factors, g, *config.brute_force); });
   if (config.monte_carlo)
@@ -185,6 +220,9 @@ std::string format_summary(const RunResult& result) {
   for (const auto& [method, seconds] : result.seconds)
     out << "  " << std::left << std::setw(22) << method << " time " << std::fixed << std::setprecision(1)
         << seconds * 1e3 << " ms\n" << std::defaultfloat << std::setprecision(4);
+  if (const nlohmann::json estimate = fourier_error_estimate(result); !estimate.is_null())
+    out << "  fourier L1 error estimate (plane) " << estimate["l1"].get<double>() << " for tolerance "
+        << estimate["tolerance"].get<double>() << (estimate["reached"].get<bool>() ? "" : " (NOT reached)") << "\n";
   for (const auto& [grid, entry] : cmp.items()) {
     out << "  grid " << grid << ":\n";
     for (const auto& [method, stats] : entry["methods"].items())
@@ -217,7 +255,7 @@ void write_run_outputs(const RunResult& result, const std::filesystem::path& dir
     const SE2 base = config.chain.base;
     figure.circles.push_back({base.x(), base.y(), config.chain.reach(), "workspace r = " + std::to_string(config.chain.reach()).substr(0, 5)});
     for (const std::string method :
-         {"fourier", "brute_force", "monte_carlo", "gaussian_first_order", "gaussian_second_order"}) {
+         {"exact", "fourier", "brute_force", "monte_carlo", "gaussian_first_order", "gaussian_second_order"}) {
       auto it = result.densities.find(method);
       if (it == result.densities.end()) continue;
       auto grid = it->second.find(config.cartesian ? "cartesian" : "polar");
@@ -235,6 +273,8 @@ void write_run_outputs(const RunResult& result, const std::filesystem::path& dir
                           {"chain", config.chain.describe()},
                           {"seconds", result.seconds},
                           {"comparison", compare_methods(result)}};
+    if (const nlohmann::json estimate = fourier_error_estimate(result); !estimate.is_null())
+      report["fourier_error_estimate"] = estimate;
     write_file_atomically(directory / (stem + "-report.json"), report.dump(2) + "\n");
   }
 }

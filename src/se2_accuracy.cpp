@@ -1142,4 +1142,44 @@ ControlledPosition controlled_position(const SE2Chain& chain, double tolerance, 
   return result;
 }
 
+nlohmann::json accurate_position_densities(const SE2Chain& chain, int band_limit,
+                                           const FourierAccuracySpec& spec,
+                                           const std::map<std::string, GridDensity>& grids,
+                                           std::map<std::string, GridDensity>& out) {
+  nlohmann::json summary;
+  std::shared_ptr<const SE2AccuratePosition> density;
+  nlohmann::json estimate;
+  if (spec.tolerance) {
+    ControlledPosition controlled = controlled_position(chain, *spec.tolerance);
+    density = controlled.density;
+    const auto& res = controlled.resolution;
+    estimate = {
+        {"l1", res.error_estimate},
+        {"tolerance", *spec.tolerance},
+        {"reached", res.reached},
+        {"meaning", "estimated int |p_fourier - p| dx dy over the plane (before any clipping)"},
+        {"rationale", res.rationale}};
+    summary["error_estimate"] = estimate;
+  } else {
+    AccuracyOptions options;
+    options.band_limit = band_limit;
+    options.p_max = *spec.p_max;
+    if (spec.window) options.window = *spec.window;
+    options.boundary_correction = spec.singular_terms;
+    options.fold_correction = spec.singular_terms;
+    options.clamp_support = spec.clamp_support;
+    density = std::make_shared<SE2AccuratePosition>(chain, options);
+  }
+  summary["accuracy"] = density->describe();
+  for (const char* name : {"cartesian", "polar"}) {
+    const auto it = grids.find(name);
+    if (it == grids.end()) continue;
+    GridDensity d = density->on_grid(it->second);
+    if (!estimate.is_null()) d.parameters["error_estimate"] = estimate;
+    if (spec.nonnegative) d = clip_and_renormalise(d);
+    out[name] = std::move(d);
+  }
+  return summary;
+}
+
 }  // namespace kinerr

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "kinerr/se2_accuracy.hpp"
 #include "kinerr/se2_chain.hpp"
 #include "kinerr/se2_sampling.hpp"
 #include "kinerr/se2_spectrum.hpp"
@@ -35,6 +36,9 @@ struct FourierSpec {
   /// fourier.resolution.tolerance: band limit and p-grid from choose_resolution() (long chains)
   /// instead of band_limit and quadrature.
   std::optional<double> resolution_tolerance;
+  /// fourier.tolerance / p_max / window / singular_terms / clamp_support / nonnegative
+  /// (se2_accuracy.hpp): the accurate position path, error control and its options.
+  FourierAccuracySpec accuracy;
 };
 
 struct OutputSpec {
@@ -49,6 +53,7 @@ struct RunConfig {
   SE2Chain chain;
   std::string angle_unit = "deg";
   bool fourier = true;
+  bool exact = false;  ///< methods.exact: the 2R/3R exact reference (se2_exact.hpp)
   FourierSpec fourier_spec;
   std::optional<BruteForceOptions> brute_force;
   std::optional<MonteCarloOptions> monte_carlo;

@@ -21,6 +21,7 @@
 #include <complex>
 #include <functional>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -253,5 +254,31 @@ struct ControlledPosition {
 };
 ControlledPosition controlled_position(const SE2Chain& chain, double tolerance,
                                        double max_p_max = 20000.0);
+
+// ----- runs --------------------------------------------------------------------------------
+
+/// The accuracy keys of a run's fourier section (docs/config.md): tolerance (error control) or
+/// p_max (a fixed resolution) select the accurate position path; window also tapers a given
+/// p_grid; nonnegative clips and renormalises the position densities of either path.
+struct FourierAccuracySpec {
+  std::optional<double> tolerance;
+  std::optional<double> p_max;
+  std::optional<RadialWindow> window;
+  bool singular_terms = true;
+  bool clamp_support = true;
+  bool nonnegative = false;
+  bool accurate() const { return tolerance.has_value() || p_max.has_value(); }
+};
+
+/// Fills out["cartesian"] and out["polar"] for those of `grids` that exist, by the accurate path
+/// (SE2AccuratePosition with the spec's p_max, or controlled_position() for a tolerance; band
+/// limit `band_limit` unless the tolerance chooses it), and the non-negative projection if asked.
+/// Each density's parameters get "accuracy" (options, singular terms) and, in tolerance mode,
+/// "error_estimate" {l1, tolerance, reached, ...}. Returns a summary for reports.
+/// @throws InvalidInput as the accurate path does.
+nlohmann::json accurate_position_densities(const SE2Chain& chain, int band_limit,
+                                           const FourierAccuracySpec& spec,
+                                           const std::map<std::string, GridDensity>& grids,
+                                           std::map<std::string, GridDensity>& out);
 
 }  // namespace kinerr
