@@ -204,6 +204,33 @@ BENCHMARK(BM_LongChainBruteForce)
     ->ArgName("links")
     ->Unit(benchmark::kMillisecond);
 
+/// Monte Carlo samples for a given accuracy: on a grid of cells with probabilities q_i, a histogram
+/// of N samples has E[L1 error] = sqrt(2 / pi) sum_i sqrt(q_i (1 - q_i) / N) (normal approximation
+/// per cell). Counters: the samples that make it 1e-2 and 1e-3 on the 100 x 100 window of the
+/// chain, with q_i from the Fourier density (point value x cell area).
+void BM_MonteCarloMatchedAccuracy(benchmark::State& state) {
+  const SE2Chain chain = curl_chain(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    const Resolution res = choose_resolution(chain, kTolerance);
+    SE2SpectrumPlan plan(res.band_limit, res.quadrature);
+    GridDensity grid;
+    grid.kind = GridKind::cartesian_xy;
+    const double half = res.window_half_width, h = 2.0 * half / 100.0;
+    grid.axes = {{"x", "m", res.window_centre.x() - half + 0.5 * h, h, 100},
+                 {"y", "m", res.window_centre.y() - half + 0.5 * h, h, 100}};
+    const GridDensity d = SE2PositionDensity(plan, plan.position_row(factorize(chain)), 2.0).on_grid(grid);
+    double sum = 0.0;
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      const double q = std::max(d.values[i], 0.0) * d.cell_measure(i);
+      sum += std::sqrt(q * (1.0 - q));
+    }
+    const double root = std::sqrt(2.0 / std::numbers::pi) * sum;
+    state.counters["samples_l1_1e-2"] = root * root / 1e-4;
+    state.counters["samples_l1_1e-3"] = root * root / 1e-6;
+  }
+}
+BENCHMARK(BM_MonteCarloMatchedAccuracy)->Arg(100)->Arg(1000)->ArgName("links")->Iterations(1)->Unit(benchmark::kMillisecond);
+
 /// The Gaussian methods on a 100-link chain: propagation and a 100 x 100 position grid.
 void BM_LongChainGaussian(benchmark::State& state) {
   const SE2Chain chain = curl_chain(100);
