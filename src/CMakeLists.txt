@@ -12,6 +12,7 @@ add_library(kinerr
   se2_chain.cpp
   se2_accuracy.cpp
   se2_exact.cpp
+  se2_queries.cpp
   se2_gaussian.cpp
   se2_link_error.cpp
   se2_resolution.cpp

@@ -10,8 +10,10 @@
 #include <set>
 #include <sstream>
 
+#include "kinerr/csv.hpp"
 #include "kinerr/errors.hpp"
 #include "kinerr/joint_error_families.hpp"
+#include "kinerr/se2_link_error.hpp"
 
 namespace kinerr {
 
@@ -47,6 +49,9 @@ class Field {
   }
   /// Requires a mapping whose keys are all in `allowed`.
   void expect_map(std::initializer_list<const char*> allowed) const {
+    expect_keys(std::vector<const char*>(allowed));
+  }
+  void expect_keys(const std::vector<const char*>& allowed) const {
     if (!node_.IsMap()) fail("must be a mapping (key: value)");
     std::set<std::string> ok(allowed.begin(), allowed.end());
     for (const auto& item : node_) {
@@ -59,6 +64,7 @@ class Field {
       }
     }
   }
+  bool is_sequence() const { return node_.IsSequence(); }
   std::vector<Field> items() const {
     if (!node_.IsSequence()) fail("must be a list");
     std::vector<Field> out;
@@ -134,23 +140,200 @@ class Field {
 struct Units {
   double angle_to_rad = std::numbers::pi / 180.0;
   std::string length = "m", angle = "deg";
+  std::filesystem::path directory;  ///< relative data-file paths are read from here
 };
 
-AngleErrorModelPtr parse_joint_error(const Field& f, const Units& units) {
-  if (!f.present()) return nullptr;
-  const std::string family = f.required("family").choice({"exact", "wrapped_normal", "wrapped_normal_paper_eq9"});
+/// Runs `make`, turning a library InvalidInput into a ConfigError at `f`.
+template <class Make>
+auto checked(const Field& f, Make&& make) {
+  try {
+    return make();
+  } catch (const InvalidInput& e) {
+    f.fail(e.what());
+  }
+}
+
+/// A number or a list of numbers, each scaled.
+std::vector<double> numbers(const Field& f, double scale) {
+  std::vector<double> out;
+  if (f.present() && f.is_sequence()) {
+    for (const auto& item : f.items()) out.push_back(item.number() * scale);
+  } else {
+    out.push_back(f.number() * scale);
+  }
+  return out;
+}
+
+std::filesystem::path data_path(const Field& f, const Units& units) {
+  const std::filesystem::path path(f.text());
+  return path.is_absolute() ? path : units.directory / path;
+}
+
+AngleErrorModelPtr parse_joint_error_with(const Field& f, const Units& units, std::vector<const char*> extra);
+
+/// Measured angle errors: `samples: [..]` in the angle unit, or `file:` (CSV, `column:` or the
+/// first column).
+std::vector<double> angle_samples(const Field& f, const Units& units) {
+  if (f.child("samples").present()) {
+    if (f.child("file").present()) f.child("file").fail("give either samples or file, not both");
+    const Field list = f.child("samples");
+    auto values = numbers(list, units.angle_to_rad);
+    if (values.empty()) list.fail("needs at least one measured value");
+    return values;
+  }
+  const Field file = f.required("file");
+  const CsvTable table = checked(file, [&] { return read_csv(data_path(file, units), "file"); });
+  const std::size_t column = f.child("column").present()
+                                 ? checked(f.child("column"), [&] { return table.column(f.child("column").text(), "column"); })
+                                 : 0;
+  std::vector<double> values;
+  for (const auto& row : table.rows) values.push_back(row[column] * units.angle_to_rad);
+  return values;
+}
+
+/// One family with its parameters; `extra` are keys the caller handles (offset, weight).
+AngleErrorModelPtr parse_family(const Field& f, const Units& units, const std::vector<const char*>& extra) {
+  const std::string family = f.required("family").choice({"exact", "wrapped_normal", "wrapped_normal_paper_eq9", "von_mises",
+                                                          "uniform", "wrapped_cauchy", "mixture", "empirical"});
+  auto keys = [&](std::initializer_list<const char*> own) {
+    std::vector<const char*> all(own);
+    all.insert(all.end(), extra.begin(), extra.end());
+    f.expect_keys(all);
+  };
+  auto exactly_one = [&](const char* a, const char* b) {
+    if (f.child(a).present() == f.child(b).present()) f.fail(std::string("needs exactly one of '") + a + "' and '" + b + "'");
+    return f.child(a).present();
+  };
   if (family == "exact") {
-    f.expect_map({"family"});
+    keys({"family"});
     return nullptr;
   }
   if (family == "wrapped_normal") {
-    f.expect_map({"family", "stddev"});
+    keys({"family", "stddev"});
     const double stddev = f.required("stddev").positive() * units.angle_to_rad;
     return std::make_shared<WrappedNormal>(WrappedNormal::standard(stddev));
   }
-  f.expect_map({"family", "sigma2"});
-  // The paper's parameter is in rad^2 whatever the angle unit of the file.
-  return std::make_shared<WrappedNormal>(WrappedNormal::paper_eq9(f.required("sigma2").positive()));
+  if (family == "wrapped_normal_paper_eq9") {
+    keys({"family", "sigma2"});
+    // The paper's parameter is in rad^2 whatever the angle unit of the file.
+    return std::make_shared<WrappedNormal>(WrappedNormal::paper_eq9(f.required("sigma2").positive()));
+  }
+  if (family == "von_mises") {
+    keys({"family", "kappa", "stddev"});
+    // kappa in 1/rad^2; or the equivalent standard deviation s (angle unit), kappa = 1/s^2.
+    const double kappa = exactly_one("kappa", "stddev")
+                             ? f.child("kappa").positive()
+                             : 1.0 / std::pow(f.child("stddev").positive() * units.angle_to_rad, 2);
+    return checked(f.child(f.child("kappa").present() ? "kappa" : "stddev"),
+                   [&] { return std::make_shared<VonMises>(kappa); });
+  }
+  if (family == "uniform") {
+    keys({"family", "width"});
+    const Field w = f.required("width");
+    const double width = w.positive() * units.angle_to_rad;
+    return checked(w, [&] { return std::make_shared<UniformBacklash>(width); });
+  }
+  if (family == "wrapped_cauchy") {
+    keys({"family", "scale", "rho"});
+    if (exactly_one("scale", "rho")) {
+      const double gamma = f.child("scale").positive() * units.angle_to_rad;
+      return std::make_shared<WrappedCauchy>(WrappedCauchy::from_scale(gamma));
+    }
+    const Field r = f.child("rho");
+    const double rho = r.number();
+    return checked(r, [&] { return std::make_shared<WrappedCauchy>(WrappedCauchy::from_rho(rho)); });
+  }
+  if (family == "mixture") {
+    keys({"family", "components"});
+    const Field list = f.required("components");
+    std::vector<MixtureAngleError::Component> parts;
+    for (const auto& c : list.items()) {
+      const double weight = c.required("weight").positive();
+      AngleErrorModelPtr model = parse_joint_error_with(c, units, {"weight"});
+      // An exact component is a point mass at zero: a uniform of zero width is not a density.
+      if (!model) c.child("family").fail("a mixture component needs a density (not 'exact')");
+      parts.push_back({weight, std::move(model)});
+    }
+    if (parts.empty()) list.fail("needs at least one component");
+    double sum = 0.0;
+    for (const auto& part : parts) sum += part.weight;
+    if (!(std::abs(sum - 1.0) <= MixtureAngleError::kWeightSumTolerance))
+      list.fail("weights must sum to 1, they sum to " + std::to_string(sum));
+    return checked(list, [&] { return std::make_shared<MixtureAngleError>(parts); });
+  }
+  keys({"family", "samples", "file", "column", "bandwidth"});
+  const std::vector<double> samples = angle_samples(f, units);
+  const double bandwidth = f.child("bandwidth").present() ? f.child("bandwidth").positive() * units.angle_to_rad : 0.0;
+  return checked(f, [&] { return std::make_shared<EmpiricalAngleError>(samples, bandwidth); });
+}
+
+AngleErrorModelPtr parse_joint_error_with(const Field& f, const Units& units, std::vector<const char*> extra) {
+  extra.push_back("offset");
+  AngleErrorModelPtr model = parse_family(f, units, extra);
+  if (const Field o = f.child("offset"); o.present()) {
+    const double offset = o.number() * units.angle_to_rad;
+    if (!model) o.fail("an exact joint has no error to shift; use nominal_angle");
+    if (offset != 0.0) model = std::make_shared<ShiftedAngleError>(std::move(model), offset);
+  }
+  return model;
+}
+
+AngleErrorModelPtr parse_joint_error(const Field& f, const Units& units) {
+  if (!f.present()) return nullptr;
+  return parse_joint_error_with(f, units, {});
+}
+
+LengthErrorModelPtr parse_length_error(const Field& f) {
+  if (!f.present()) return nullptr;
+  const std::string family = f.required("family").choice({"normal", "uniform"});
+  if (family == "normal") {
+    f.expect_map({"family", "stddev"});
+    return std::make_shared<NormalLengthError>(f.required("stddev").positive());
+  }
+  f.expect_map({"family", "width"});
+  return std::make_shared<UniformLengthError>(f.required("width").positive());
+}
+
+/// Measured end-frame errors: `samples: [[x, y, theta], ...]` or `file:` (CSV with columns x, y,
+/// theta, or the first three), lengths in the length unit, theta in the angle unit.
+FrameErrorSamplesPtr parse_frame_error(const Field& f, const Units& units) {
+  if (!f.present()) return nullptr;
+  f.expect_map({"samples", "file", "smoothing"});
+  auto out = std::make_shared<FrameErrorSamples>();
+  auto add = [&](double x, double y, double theta) { out->samples.emplace_back(x, y, theta * units.angle_to_rad); };
+  if (f.child("samples").present() == f.child("file").present()) f.fail("needs exactly one of 'samples' and 'file'");
+  if (const Field list = f.child("samples"); list.present()) {
+    for (const auto& item : list.items()) {
+      const auto xyz = item.items();
+      if (xyz.size() != 3) item.fail("must be a list [x, y, theta]");
+      add(xyz[0].number(), xyz[1].number(), xyz[2].number());
+    }
+    if (out->samples.empty()) list.fail("needs at least one measured frame");
+    out->source = "inline";
+  } else {
+    const Field file = f.child("file");
+    const CsvTable table = checked(file, [&] { return read_csv(data_path(file, units), "file"); });
+    std::size_t cx = 0, cy = 1, ct = 2;
+    if (!table.header.empty()) {
+      cx = checked(file, [&] { return table.column("x", "file"); });
+      cy = checked(file, [&] { return table.column("y", "file"); });
+      ct = checked(file, [&] { return table.column("theta", "file"); });
+    } else if (table.columns() < 3) {
+      file.fail(table.source + " needs three columns x, y, theta");
+    }
+    for (const auto& row : table.rows) add(row[cx], row[cy], row[ct]);
+    out->source = table.source;
+  }
+  if (const Field s = f.child("smoothing"); s.present()) {
+    s.expect_map({"position", "angle"});
+    if (s.child("position").present()) out->position_smoothing = s.child("position").non_negative();
+    if (s.child("angle").present()) out->angle_smoothing = s.child("angle").non_negative() * units.angle_to_rad;
+  }
+  checked(f, [&] {
+    out->validate();
+    return 0;
+  });
+  return out;
 }
 
 SE2 parse_pose(const Field& f, const Units& units) {
@@ -161,9 +344,11 @@ SE2 parse_pose(const Field& f, const Units& units) {
 }
 
 SE2Link parse_link(const Field& f, const Units& units) {
-  f.expect_map({"length", "nominal_angle", "joint_error", "range"});
+  f.expect_map({"length", "nominal_angle", "joint_error", "range", "length_error", "end_frame_error"});
   SE2Link link;
   link.length = f.required("length").non_negative();
+  link.length_error = parse_length_error(f.child("length_error"));
+  link.end_frame_error = parse_frame_error(f.child("end_frame_error"), units);
   if (const Field range = f.child("range"); range.present()) {
     // A joint range [min, max] (workspace densities): uniform over the range, i.e. nominal angle
     // the midpoint and a uniform backlash of the range's width.
@@ -283,22 +468,27 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
   config.source = source;
   const Field top(root, "", &config.source);
   if (!top.present()) throw ConfigError(source, "", "the file is empty");
-  top.expect_map({"name", "units", "chain", "fourier", "methods", "grids", "outputs", "threads"});
+  top.expect_map({"name", "units", "chain", "fourier", "methods", "grids", "outputs", "threads", "queries"});
   if (top.child("name").present()) config.name = top.child("name").text();
 
   Units units;
-  if (const Field u = top.child("units"); u.present()) {
+  {
+    // Units are stated, never assumed: every number of the file and of every output carries them.
+    const Field u = top.required("units");
     u.expect_map({"length", "angle"});
-    if (u.child("length").present()) units.length = u.child("length").choice({"m", "mm", "cm", "um", "in", "ft", "unit"});
-    if (u.child("angle").present()) units.angle = u.child("angle").choice({"deg", "rad"});
+    units.length = u.required("length").choice({"m", "mm", "cm", "um", "in", "ft", "unit"});
+    units.angle = u.required("angle").choice({"deg", "rad"});
     units.angle_to_rad = units.angle == "deg" ? std::numbers::pi / 180.0 : 1.0;
+    const std::filesystem::path source_path(source);
+    units.directory = source_path.has_parent_path() ? source_path.parent_path() : std::filesystem::path(".");
   }
   config.angle_unit = units.angle;
   config.chain = parse_chain(top.required("chain"), units);
 
   if (const Field f = top.child("fourier"); f.present()) {
-    f.expect_map({"band_limit", "p_grid", "resolution", "tolerance", "p_max", "window", "singular_terms", "clamp_support",
-                  "nonnegative"});
+    f.expect_map({"band_limit", "p_grid", "resolution", "frame", "tolerance", "p_max", "window", "singular_terms",
+                  "clamp_support", "nonnegative"});
+    if (f.child("frame").present()) config.fourier_spec.frame = f.child("frame").choice({"base", "tool"});
     if (const Field r = f.child("resolution"); r.present()) {
       if (f.child("band_limit").present() || f.child("p_grid").present())
         r.fail("chooses band_limit and p_grid itself; give neither with it");
@@ -365,8 +555,13 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     config.polar = spec;
   }
   if (const Field o = grids.child("orientation"); o.present()) {
-    o.expect_map({"count"});
-    config.orientation = OrientationGridSpec{static_cast<std::size_t>(o.required("count").integer(1, 1000000))};
+    o.expect_map({"count", "range"});
+    config.orientation = OrientationGridSpec{static_cast<std::size_t>(o.required("count").integer(1, 1000000)), std::nullopt};
+    if (const Field r = o.child("range"); r.present()) {
+      const auto [lo, hi] = r.interval();
+      if ((hi - lo) * units.angle_to_rad > 2 * std::numbers::pi * (1.0 + 1e-12)) r.fail("spans more than a full turn");
+      config.orientation->range = {lo * units.angle_to_rad, hi * units.angle_to_rad};
+    }
   }
   if (const Field g = grids.child("full"); g.present()) {
     g.expect_map({"x", "y", "count", "x_count", "y_count", "theta_count"});
@@ -377,6 +572,39 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
   }
   if (!config.cartesian && !config.polar && !config.orientation && !config.full)
     grids.fail("names no grid (cartesian, polar, orientation, full)");
+
+  if (const Field q = top.child("queries"); q.present()) {
+    q.expect_map({"target", "eps", "delta", "radii", "hdr", "hdr_grid", "moments"});
+    if (!config.fourier) q.fail("answers come from the Fourier transform: enable methods.fourier");
+    QuerySpec spec;
+    spec.target = config.chain.nominal_end_pose();
+    if (const Field t = q.child("target"); t.present()) {
+      t.expect_map({"x", "y", "theta"});
+      spec.target = SE2(t.child("x").number_or(spec.target.x()), t.child("y").number_or(spec.target.y()),
+                        t.child("theta").present() ? t.child("theta").number() * units.angle_to_rad : spec.target.theta());
+    }
+    for (double e : numbers(q.required("eps"), 1.0))
+      if (!(e > 0.0)) q.child("eps").fail("radii must be > 0, got " + std::to_string(e));
+    spec.eps = numbers(q.required("eps"), 1.0);
+    if (const Field d = q.child("delta"); d.present()) {
+      for (double v : numbers(d, 1.0))
+        if (!(v > 0.0)) d.fail("half-widths must be > 0, got " + std::to_string(v));
+      spec.delta = numbers(d, units.angle_to_rad);
+    }
+    auto probabilities = [](const Field& f) {
+      const auto v = numbers(f, 1.0);
+      for (double x : v)
+        if (!(x > 0.0 && x < 1.0)) f.fail("probabilities must lie in (0, 1), got " + std::to_string(x));
+      return v;
+    };
+    if (q.child("radii").present()) spec.radius_probabilities = probabilities(q.child("radii"));
+    if (q.child("hdr").present()) spec.hdr_probabilities = probabilities(q.child("hdr"));
+    if (q.child("hdr_grid").present()) spec.hdr_grid_count = static_cast<std::size_t>(q.child("hdr_grid").integer(8, 4000));
+    if (q.child("moments").present()) spec.moments = q.child("moments").boolean();
+    config.queries = spec;
+  }
+  if (config.fourier_spec.frame == "tool" && config.full)
+    grids.child("full").fail("the full density is not available with fourier.frame: tool");
 
   if (const Field o = top.child("outputs"); o.present()) {
     o.expect_map({"npy", "png", "report"});

@@ -436,8 +436,8 @@ double resolve_bandwidth(const std::vector<double>& samples, double bandwidth) {
   const double h = EmpiricalAngleError::silverman_bandwidth(samples);
   // Identical values give a resultant length of 1 only up to rounding, so test distinctness
   // directly rather than trusting h > 0.
-  const bool all_equal = std::all_of(samples.begin(), samples.end(),
-                                     [&](double s) { return s == samples.front(); });
+  const bool all_equal =
+      std::all_of(samples.begin(), samples.end(), [&](double s) { return s == samples.front(); });
   if (all_equal || !(h > 0.0))
     throw InvalidInput(
         "empirical.bandwidth",
@@ -530,6 +530,7 @@ void add_pieces(const std::vector<Piece>& pieces, const std::function<double(dou
                 double shift, double weight, double max_panel, AngleQuadrature& out) {
   const auto& [x, w] = default_rule();
   std::vector<double> nodes, weights;
+  std::vector<int> panel_of, local_of;
   double total = 0.0;
   for (const Piece& piece : pieces) {
     if (!(piece.b > piece.a)) continue;
@@ -548,12 +549,19 @@ void add_pieces(const std::vector<Piece>& pieces, const std::function<double(dou
     const double width = (piece.b - piece.a) / count;
     for (long k = 0; k < panels; ++k) {
       const double mid = piece.a + (static_cast<double>(k) + 0.5) * width;
+      const double centre = wrap_angle(mid + shift);
+      const int index = static_cast<int>(out.panel_centre.size());
+      out.panel_centre.push_back(centre);
+      out.panel_half_width.push_back(0.5 * width);
+      out.straddles.push_back(std::abs(centre) + 0.5 * width > pi);
       for (std::size_t i = 0; i < x.size(); ++i) {
         const double t = mid + 0.5 * width * x[i];
         const double v = 0.5 * width * w[i] * pdf(t);
         if (!(v > 0.0)) continue;
         nodes.push_back(wrap_angle(t + shift));
         weights.push_back(v);
+        panel_of.push_back(index);
+        local_of.push_back(static_cast<int>(i));
         total += v;
       }
     }
@@ -563,6 +571,11 @@ void add_pieces(const std::vector<Piece>& pieces, const std::function<double(dou
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     out.nodes.push_back(nodes[i]);
     out.weights.push_back(weight * weights[i] / total);
+    out.panel.push_back(panel_of[i]);
+    out.local.push_back(local_of[i]);
+    const double half = out.panel_half_width[static_cast<std::size_t>(panel_of[i])];
+    out.density.push_back(weight * weights[i] / total /
+                          (half * w[static_cast<std::size_t>(local_of[i])]));
   }
 }
 
@@ -626,6 +639,114 @@ void add_model(const AngleErrorModel& model, double shift, double weight, double
 }
 
 }  // namespace
+
+namespace {
+/// Spherical Bessel functions j_0..j_{n_max}(x), x >= 0: upward recurrence from sin x / x where it
+/// is stable (n < x), Miller's downward recurrence normalised by j_0 elsewhere.
+void spherical_bessel(int n_max, double x, std::vector<double>& j) {
+  j.assign(static_cast<std::size_t>(n_max) + 1, 0.0);
+  if (x < 1e-8) {
+    j[0] = 1.0 - x * x / 6.0;
+    if (n_max >= 1) j[1] = x / 3.0;
+    return;
+  }
+  const double j0 = std::sin(x) / x;
+  if (x > n_max) {
+    j[0] = j0;
+    if (n_max >= 1) j[1] = std::sin(x) / (x * x) - std::cos(x) / x;
+    for (int n = 1; n < n_max; ++n) j[n + 1] = (2.0 * n + 1.0) / x * j[n] - j[n - 1];
+    return;
+  }
+  const int start = n_max + 30 + static_cast<int>(x);
+  double next = 0.0, current = 1e-300;
+  for (int n = start; n >= 1; --n) {
+    const double previous = (2.0 * n + 1.0) / x * current - next;
+    next = current;
+    current = previous;
+    if (n - 1 <= n_max) j[n - 1] = current;
+    if (std::abs(current) > 1e250) {  // rescale to avoid overflow
+      next *= 1e-250;
+      current *= 1e-250;
+      for (double& v : j) v *= 1e-250;
+    }
+  }
+  // Normalise with j_0 (or, where sin x ~ 0, with j_1).
+  const double scale =
+      std::abs(j0) > 1e-3 ? j0 / j[0] : (std::sin(x) / (x * x) - std::cos(x) / x) / j[1];
+  for (double& v : j) v *= scale;
+}
+
+/// I_k(kappa) = int_{-1}^{1} e^{i kappa t} l_k(t) dt for the Lagrange basis l_k of the Gauss
+/// points, exactly: l_k = w_k sum_{n<N} (n + 1/2) P_n(t_k) P_n (the Gauss rule is exact for
+/// l_k P_n), and int e^{i kappa t} P_n = 2 i^n j_n(kappa), so
+/// I_k = w_k sum_n (2n + 1) i^n j_n(kappa) P_n(t_k).
+std::vector<std::complex<double>> filon_moments(double kappa) {
+  const auto& [t, w] = default_rule();
+  const int n = static_cast<int>(t.size());
+  std::vector<double> j;
+  spherical_bessel(n - 1, std::abs(kappa), j);
+  std::vector<std::complex<double>> terms(static_cast<std::size_t>(n));
+  for (int m = 0; m < n; ++m) {
+    // i^m, with j_m(-x) = (-1)^m j_m(x) for negative kappa.
+    const double sign = kappa < 0.0 && m % 2 ? -1.0 : 1.0;
+    const std::complex<double> im = m % 4 == 0   ? 1.0
+                                    : m % 4 == 1 ? std::complex<double>(0, 1)
+                                    : m % 4 == 2 ? -1.0
+                                                 : std::complex<double>(0, -1);
+    terms[static_cast<std::size_t>(m)] =
+        (2.0 * m + 1.0) * im * (sign * j[static_cast<std::size_t>(m)]);
+  }
+  std::vector<std::complex<double>> moments(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    const double x = t[static_cast<std::size_t>(k)];
+    double p0 = 1.0, p1 = x;
+    std::complex<double> sum = terms[0] * p0;
+    if (n > 1) sum += terms[1] * p1;
+    for (int m = 2; m < n; ++m) {
+      const double p2 = ((2.0 * m - 1.0) * x * p1 - (m - 1.0) * p0) / m;
+      sum += terms[static_cast<std::size_t>(m)] * p2;
+      p0 = p1;
+      p1 = p2;
+    }
+    moments[static_cast<std::size_t>(k)] = w[static_cast<std::size_t>(k)] * sum;
+  }
+  return moments;
+}
+}  // namespace
+
+std::vector<std::complex<double>> oscillatory_weights(const AngleQuadrature& rule, double omega) {
+  std::vector<std::complex<double>> out(rule.nodes.size());
+  if (omega == 0.0) {
+    for (std::size_t q = 0; q < out.size(); ++q) out[q] = rule.weights[q];
+    return out;
+  }
+  if (rule.panel.size() != rule.nodes.size()) {  // no panel structure: plain phases
+    for (std::size_t q = 0; q < out.size(); ++q)
+      out[q] = rule.weights[q] * std::polar(1.0, omega * rule.nodes[q]);
+    return out;
+  }
+  // Panels of one width share their moments.
+  std::vector<std::pair<double, std::vector<std::complex<double>>>> cache;
+  auto moments_for = [&](double half) -> const std::vector<std::complex<double>>& {
+    for (const auto& [h, m] : cache)
+      if (h == half) return m;
+    cache.emplace_back(half, filon_moments(omega * half));
+    return cache.back().second;
+  };
+  for (std::size_t q = 0; q < out.size(); ++q) {
+    const auto p = static_cast<std::size_t>(rule.panel[q]);
+    const double half = rule.panel_half_width[p];
+    const auto k = static_cast<std::size_t>(rule.local[q]);
+    // Panels that straddle +-pi (the wrapped angle jumps inside) keep the plain phases.
+    if (rule.straddles[p]) {
+      out[q] = rule.weights[q] * std::polar(1.0, omega * rule.nodes[q]);
+      continue;
+    }
+    out[q] = rule.density[q] * half * std::polar(1.0, omega * rule.panel_centre[p]) *
+             moments_for(half)[k];
+  }
+  return out;
+}
 
 AngleQuadrature angle_error_quadrature(const AngleErrorModel& model, double max_panel) {
   if (!std::isfinite(max_panel) || !(max_panel > 0.0))

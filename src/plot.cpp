@@ -607,6 +607,148 @@ void draw_circle(cairo_t* cr, const CircleOverlay& c, const Mapping& m, const Sa
   cairo_restore(cr);
 }
 
+// ---------------------------------------------------------------------------------------------
+// Contours and polylines.
+
+/// Density at (x, y) interpolated bilinearly between cartesian cell centres (the heat map shows
+/// cells; contours need a continuous function), or the polar sampler's bilinear value.
+bool smooth_value(const GridDensity& d, const Sampler& sampler, double x, double y, double& out) {
+  if (d.kind != GridKind::cartesian_xy) return sampler.value(x, y, out);
+  const Axis& ax = d.axes[0];
+  const Axis& ay = d.axes[1];
+  const double fx = (x - ax.start) / ax.step, fy = (y - ay.start) / ay.step;
+  if (!(fx >= -0.5 && fy >= -0.5 && fx <= static_cast<double>(ax.count) - 0.5 &&
+        fy <= static_cast<double>(ay.count) - 0.5))
+    return false;
+  const double cx = std::clamp(fx, 0.0, static_cast<double>(ax.count - 1));
+  const double cy = std::clamp(fy, 0.0, static_cast<double>(ay.count - 1));
+  const auto i0 = std::min(static_cast<std::size_t>(cx), ax.count - 1);
+  const auto j0 = std::min(static_cast<std::size_t>(cy), ay.count - 1);
+  const std::size_t i1 = std::min(i0 + 1, ax.count - 1), j1 = std::min(j0 + 1, ay.count - 1);
+  const double u = cx - static_cast<double>(i0), v = cy - static_cast<double>(j0);
+  const double* p = d.values.data();
+  const std::size_t n = ay.count;
+  out = (1 - u) * ((1 - v) * p[i0 * n + j0] + v * p[i0 * n + j1]) +
+        u * ((1 - v) * p[i1 * n + j0] + v * p[i1 * n + j1]);
+  return true;
+}
+
+/// Marching squares on a lattice of kContourStep pixels over the plot; strokes every segment and
+/// labels the level at its rightmost point.
+void draw_contours(cairo_t* cr, const GridDensity& d, const Mapping& m,
+                   const std::vector<ContourOverlay>& contours) {
+  if (contours.empty()) return;
+  constexpr double kContourStep = 2.0;
+  const PixelRect& r = m.rect;
+  const int nx = static_cast<int>(r.width / kContourStep) + 1;
+  const int ny = static_cast<int>(r.height / kContourStep) + 1;
+  const Sampler sampler(d);
+  std::vector<double> value(static_cast<std::size_t>(nx * ny));
+  std::vector<char> inside(value.size());
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const double px = r.x + i * kContourStep, py = r.y + j * kContourStep;
+      const double x = m.x_min + (px - r.x) / m.sx(), y = m.y_max - (py - r.y) / m.sy();
+      double v = 0.0;
+      inside[static_cast<std::size_t>(j * nx + i)] = smooth_value(d, sampler, x, y, v);
+      value[static_cast<std::size_t>(j * nx + i)] = v;
+    }
+  cairo_save(cr);
+  cairo_rectangle(cr, r.x, r.y, r.width, r.height);
+  cairo_clip(cr);
+  for (const ContourOverlay& c : contours) {
+    std::vector<std::array<double, 4>> segments;
+    for (int j = 0; j + 1 < ny; ++j)
+      for (int i = 0; i + 1 < nx; ++i) {
+        const std::size_t k[4] = {static_cast<std::size_t>(j * nx + i), static_cast<std::size_t>(j * nx + i + 1),
+                                  static_cast<std::size_t>((j + 1) * nx + i + 1),
+                                  static_cast<std::size_t>((j + 1) * nx + i)};
+        if (!(inside[k[0]] && inside[k[1]] && inside[k[2]] && inside[k[3]])) continue;
+        const double corner_x[4] = {0, 1, 1, 0}, corner_y[4] = {0, 0, 1, 1};
+        // Crossing points on the four edges, in cell order.
+        std::vector<std::pair<double, double>> hits;
+        for (int e = 0; e < 4; ++e) {
+          const double a = value[k[e]] - c.level, b = value[k[(e + 1) % 4]] - c.level;
+          if ((a < 0.0) == (b < 0.0)) continue;
+          const double t = a / (a - b);
+          hits.emplace_back(corner_x[e] + t * (corner_x[(e + 1) % 4] - corner_x[e]),
+                            corner_y[e] + t * (corner_y[(e + 1) % 4] - corner_y[e]));
+        }
+        for (std::size_t h = 0; h + 1 < hits.size(); h += 2)
+          segments.push_back({r.x + (i + hits[h].first) * kContourStep, r.y + (j + hits[h].second) * kContourStep,
+                              r.x + (i + hits[h + 1].first) * kContourStep,
+                              r.y + (j + hits[h + 1].second) * kContourStep});
+      }
+    if (segments.empty()) continue;
+    for (int pass = 0; pass < 2; ++pass) {  // white halo, then ink
+      cairo_set_line_width(cr, pass == 0 ? 3.2 : 1.4);
+      if (pass == 0)
+        cairo_set_source_rgba(cr, 1.0, 1.0, 1.0, 0.85);
+      else
+        set_colour(cr, kInk);
+      for (const auto& s : segments) {
+        cairo_move_to(cr, s[0], s[1]);
+        cairo_line_to(cr, s[2], s[3]);
+      }
+      cairo_stroke(cr);
+    }
+    if (!c.label.empty()) {
+      // Nested contours get their labels in different directions (the k-th towards
+      // 30 + 50 k degrees, counter-clockwise from the right), at the contour's furthest point.
+      const double a = (30.0 + 50.0 * static_cast<double>(&c - contours.data())) * std::numbers::pi / 180.0;
+      const double ux = std::cos(a), uy = -std::sin(a);
+      const auto far = std::max_element(segments.begin(), segments.end(), [&](const auto& p, const auto& q) {
+        return p[0] * ux + p[1] * uy < q[0] * ux + q[1] * uy;
+      });
+      const double bw = text_width(cr, c.label, kNoteSize) + 8.0, bh = kNoteSize + 6.0;
+      const double bx = std::clamp((*far)[0] + ux * (0.5 * bw + 3.0) - 0.5 * bw, r.x + 2.0, r.x + r.width - bw - 2.0);
+      const double by = std::clamp((*far)[1] + uy * (0.5 * bh + 3.0) - 0.5 * bh, r.y + 2.0, r.y + r.height - bh - 2.0);
+      draw_label_box(cr, c.label, bx, by, bw, bh);
+    }
+  }
+  cairo_restore(cr);
+}
+
+void draw_polylines(cairo_t* cr, const Mapping& m, const std::vector<PolylineOverlay>& lines) {
+  const PixelRect& r = m.rect;
+  cairo_save(cr);
+  cairo_rectangle(cr, r.x, r.y, r.width, r.height);
+  cairo_clip(cr);
+  for (const PolylineOverlay& line : lines) {
+    if (line.points.empty()) continue;
+    for (int pass = 0; pass < 2; ++pass) {
+      cairo_set_line_width(cr, pass == 0 ? 4.5 : 2.2);
+      if (pass == 0)
+        cairo_set_source_rgba(cr, 1.0, 1.0, 1.0, 0.8);
+      else
+        cairo_set_source_rgb(cr, 0.15, 0.30, 0.55);
+      for (std::size_t k = 0; k < line.points.size(); ++k) {
+        const double x = m.px(line.points[k].first), y = m.py(line.points[k].second);
+        if (k == 0)
+          cairo_move_to(cr, x, y);
+        else
+          cairo_line_to(cr, x, y);
+      }
+      cairo_stroke(cr);
+    }
+    if (!line.dots) continue;
+    for (std::size_t k = 0; k < line.points.size(); ++k) {
+      const double x = m.px(line.points[k].first), y = m.py(line.points[k].second);
+      const bool tool = k + 1 == line.points.size();
+      if (tool)
+        cairo_rectangle(cr, x - 4.0, y - 4.0, 8.0, 8.0);
+      else
+        cairo_arc(cr, x, y, 4.0, 0.0, kTwoPi);
+      cairo_set_source_rgb(cr, 1.0, 1.0, 1.0);
+      cairo_fill_preserve(cr);
+      cairo_set_source_rgb(cr, 0.15, 0.30, 0.55);
+      cairo_set_line_width(cr, 1.6);
+      cairo_stroke(cr);
+    }
+  }
+  cairo_restore(cr);
+}
+
 void draw_colour_bar(cairo_t* cr, const DensityFigureLayout& layout, const std::string& label,
                      bool any_outside) {
   const PixelRect& r = layout.colorbar;
@@ -710,6 +852,13 @@ DensityFigureLayout density_figure_layout(const DensityFigure& figure) {
   }
   for (double v : {figure.x_min, figure.x_max, figure.y_min, figure.y_max})
     if (!std::isfinite(v)) throw InvalidInput("window", "bounds must be finite");
+  for (std::size_t k = 0; k < figure.contours.size(); ++k)
+    if (!std::isfinite(figure.contours[k].level))
+      throw InvalidInput("contours[" + std::to_string(k) + "].level", "must be finite");
+  for (std::size_t k = 0; k < figure.polylines.size(); ++k)
+    for (const auto& [x, y] : figure.polylines[k].points)
+      if (!std::isfinite(x) || !std::isfinite(y))
+        throw InvalidInput("polylines[" + std::to_string(k) + "].points", "must be finite");
 
   DensityFigureLayout layout;
   const Extent first = grid_extent(*figure.panels[0].density);
@@ -776,6 +925,8 @@ void write_density_figure(const std::filesystem::path& path, const DensityFigure
     const Sampler sampler(*figure.panels[i].density);
     const double scale = layout.value_max - layout.value_min;
     for (const CircleOverlay& c : figure.circles) draw_circle(cr, c, m, sampler, scale);
+    draw_contours(cr, *figure.panels[i].density, m, figure.contours);
+    draw_polylines(cr, m, figure.polylines);
     draw_axes(cr, m, figure.length_unit);
     set_colour(cr, kInk);
     draw_text(cr, figure.panels[i].title, m.rect.x + m.rect.width / 2.0, panel_top - 12.0,
@@ -816,8 +967,10 @@ void write_orientation_figure(const std::filesystem::path& path, const std::stri
   // Degrees on the axis; the whole circle when every grid lies in [-180, 180].
   constexpr double kDeg = 180.0 / std::numbers::pi;
   constexpr double kSlack = 1e-9;
-  const bool whole_circle =
-      theta_lo >= -std::numbers::pi - kSlack && theta_hi <= std::numbers::pi + kSlack;
+  // A window of the circle (an orientation grid with a range) gets its own axis.
+  const bool whole_circle = theta_lo >= -std::numbers::pi - kSlack &&
+                            theta_hi <= std::numbers::pi + kSlack &&
+                            theta_hi - theta_lo > 1.9 * std::numbers::pi;
   const double x_min = whole_circle ? -180.0 : theta_lo * kDeg;
   double x_max = whole_circle ? 180.0 : theta_hi * kDeg;
   if (!(x_max > x_min)) x_max = x_min + 1.0;

@@ -80,7 +80,14 @@ std::map<std::string, GridDensity> make_grids(const RunConfig& config) {
     const double dr = p.r_max / static_cast<double>(p.r_count);
     grids["polar"] = make_polar_grid(0.5 * dr, dr, p.r_count, p.phi_count, unit);
   }
-  if (config.orientation) grids["orientation"] = make_orientation_grid(config.orientation->count);
+  if (config.orientation) {
+    grids["orientation"] = make_orientation_grid(config.orientation->count);
+    if (const auto& range = config.orientation->range) {  // a window [lo, hi] of the circle
+      Axis& a = grids["orientation"].axes[0];
+      a.step = (range->second - range->first) / static_cast<double>(a.count);
+      a.start = range->first + 0.5 * a.step;
+    }
+  }
   if (config.full) {
     GridDensity plane = cartesian_from_spec(config.full->plane, unit);
     GridDensity full;
@@ -114,11 +121,16 @@ RunResult execute_run(const RunConfig& config) {
                               {"chain", chain_json}};
     if (resolution) parameters["resolution"] = resolution->rationale;
     auto& out = result.densities["fourier"];
+    // fourier.frame: tool computes every density from the error factors in the nominal tool
+    // frame (se2_tool_frame.hpp); queries use the same model.
+    const bool tool_frame = config.fourier_spec.frame == "tool";
+    const PoseModel model = tool_frame ? tool_frame_model(config.chain) : base_frame_model(config.chain);
+    if (tool_frame) model_densities(plan, model, grids, out);
     const FourierAccuracySpec& accuracy = config.fourier_spec.accuracy;
-    if (accuracy.accurate()) {
+    if (!tool_frame && accuracy.accurate()) {
       // fourier.tolerance / p_max: the accurate position path (se2_accuracy.hpp).
       parameters["accuracy"] = accurate_position_densities(config.chain, plan.band_limit(), accuracy, grids, out);
-    } else if (grids.count("polar") || grids.count("cartesian")) {
+    } else if (!tool_frame && (grids.count("polar") || grids.count("cartesian"))) {
       const Eigen::MatrixXcd row = plan.position_row(factors);
       if (grids.count("polar")) out["polar"] = SE2PolarSynthesis(plan, grids.at("polar")).execute(row);
       if (grids.count("cartesian")) {
@@ -129,9 +141,9 @@ RunResult execute_run(const RunConfig& config) {
             {"step_times_p_max", SE2RadialTable::kStepTimesPmax}};
       }
     }
-    if (grids.count("orientation"))
+    if (!tool_frame && grids.count("orientation"))
       out["orientation"] = orientation_marginal(plan.orientation_coefficients(factors), grids.at("orientation"));
-    if (grids.count("full")) {
+    if (!tool_frame && grids.count("full")) {
       const auto spectrum = plan.full_spectrum(factors);
       out["full"] = full_density(plan, spectrum, grids.at("full"));
     }
@@ -140,6 +152,11 @@ RunResult execute_run(const RunConfig& config) {
         if (out.count(name)) out[name] = clip_and_renormalise(out[name]);
     for (auto& [name, density] : out) density.parameters.update(parameters);
     result.seconds["fourier"] = seconds_since(start);
+    if (config.queries) {
+      const auto queries_start = Clock::now();
+      result.queries = answer_queries(plan, model, *config.queries);
+      result.seconds["fourier_queries"] = seconds_since(queries_start);
+    }
   }
 
   auto run_sampler = [&](const std::string& method, auto&& fill) {
@@ -174,6 +191,11 @@ RunResult execute_run(const RunConfig& config) {
     run_sampler("brute_force", [&](std::span<GridDensity> g) { brute_force(factors, g, *config.brute_force); });
   if (config.monte_carlo)
     run_sampler("monte_carlo", [&](std::span<GridDensity> g) { monte_carlo(config.chain, g, *config.monte_carlo); });
+  if (result.queries && config.monte_carlo) {
+    const auto start = Clock::now();
+    result.query_monte_carlo = monte_carlo_queries(factors, *config.queries, *result.queries, *config.monte_carlo);
+    result.seconds["monte_carlo_queries"] = seconds_since(start);
+  }
   for (const GaussianOrder order : {GaussianOrder::first, GaussianOrder::second}) {
     if (!(order == GaussianOrder::first ? config.gaussian_first_order : config.gaussian_second_order)) continue;
     const auto start = Clock::now();
@@ -233,6 +255,10 @@ std::string format_summary(const RunResult& result) {
         out << "    L1(" << d["a"].get<std::string>() << ", " << d["b"].get<std::string>()
             << ") = " << d["l1"].get<double>() << "\n";
   }
+  if (result.queries)
+    out << format_queries(*result.config.queries, *result.queries,
+                          result.query_monte_carlo ? &*result.query_monte_carlo : nullptr,
+                          {result.config.chain.length_unit, result.config.angle_unit});
   return out.str();
 }
 
@@ -261,6 +287,13 @@ void write_run_outputs(const RunResult& result, const std::filesystem::path& dir
       auto grid = it->second.find(config.cartesian ? "cartesian" : "polar");
       if (grid != it->second.end()) figure.panels.push_back({&grid->second, method_title(method)});
     }
+    if (result.queries)  // the highest-density regions' contours and the nominal arm
+      for (const auto& h : result.queries->hdr) {
+        std::ostringstream label;
+        label << h.probability * 100 << " %";
+        figure.contours.push_back({h.level, label.str()});
+      }
+    figure.polylines.push_back({nominal_arm(config.chain), true, "nominal arm"});
     if (!figure.panels.empty()) write_density_figure(directory / (stem + "-position.png"), figure);
     std::vector<OrientationCurve> curves;
     for (const auto& [method, grids] : result.densities)
@@ -275,6 +308,10 @@ void write_run_outputs(const RunResult& result, const std::filesystem::path& dir
                           {"comparison", compare_methods(result)}};
     if (const nlohmann::json estimate = fourier_error_estimate(result); !estimate.is_null())
       report["fourier_error_estimate"] = estimate;
+    if (result.queries)
+      report["queries"] = queries_to_json(*config.queries, *result.queries,
+                                          result.query_monte_carlo ? &*result.query_monte_carlo : nullptr,
+                                          {config.chain.length_unit, config.angle_unit});
     write_file_atomically(directory / (stem + "-report.json"), report.dump(2) + "\n");
   }
 }
@@ -296,7 +333,7 @@ RunConfig paper_run_config(double sigma2) {
   config.monte_carlo = mc;
   config.cartesian = CartesianGridSpec{-3.2, 3.2, -3.2, 3.2, 160, 160};
   config.polar = PolarGridSpec{3.2, 200, 360};
-  config.orientation = OrientationGridSpec{180};
+  config.orientation = OrientationGridSpec{180, std::nullopt};
   return config;
 }
 

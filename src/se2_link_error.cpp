@@ -308,8 +308,9 @@ class RandomTranslation final : public TwistableFactor {
  private:
   std::shared_ptr<const MeanBessel> tables(const SE2SpectrumPlan& plan) const {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (cache_ && cache_->band == plan.band_limit() && cache_->nodes == plan.quadrature().nodes)
-      return cache_;
+    // Two entries: a run alternates between its main plan and the small plan of the moments.
+    for (const auto& c : cache_)
+      if (c && c->band == plan.band_limit() && c->nodes == plan.quadrature().nodes) return c;
     auto t = std::make_shared<MeanBessel>();
     t->band = plan.band_limit();
     t->nodes = plan.quadrature().nodes;
@@ -352,14 +353,15 @@ class RandomTranslation final : public TwistableFactor {
     t->bandwidth = 0;
     for (int o = 0; o <= orders; ++o)
       if (t->values.col(o).cwiseAbs().maxCoeff() >= kNegligibleMeanBessel) t->bandwidth = o;
-    cache_ = t;
-    return cache_;
+    cache_[1] = cache_[0];
+    cache_[0] = t;
+    return t;
   }
 
   double l0_, psi_;
   LengthErrorModelPtr model_;
   mutable std::mutex mutex_;
-  mutable std::shared_ptr<const MeanBessel> cache_;
+  mutable std::shared_ptr<const MeanBessel> cache_[2];
 };
 
 // ---------------------------------------------------------------------------------------------

@@ -31,8 +31,10 @@ class ConjugatedRotation final : public TwistableFactor {
  public:
   ConjugatedRotation(const SE2& h, AngleErrorModelPtr model)
       : tx_(h.x()), ty_(h.y()), alpha_(h.theta()), distance_(h.r()), model_(std::move(model)) {
-    // The support bound does not depend on the panel width.
-    support_ = angle_error_quadrature(*model_, pi / 4.0).support_bound;
+    // The support bound does not depend on the panel width; the coarse rule serves the
+    // orientation's twisted coefficients.
+    coarse_ = angle_error_quadrature(*model_, pi / 4.0);
+    support_ = coarse_.support_bound;
   }
 
   SE2 nominal() const override { return SE2::identity(); }
@@ -46,29 +48,27 @@ class ConjugatedRotation final : public TwistableFactor {
   }
   void fourier_matrix(const SE2SpectrumPlan& plan, std::size_t k,
                       Eigen::MatrixXcd& out) const override {
-    const auto rule = quadrature(plan, 0.0);
+    const auto rule = quadrature(plan);
     out = Eigen::MatrixXcd::Zero(plan.dimension(), plan.dimension());
     for (std::size_t q = 0; q < rule->elements.size(); ++q)
-      out +=
-          rule->weights[q] * se2_iur(rule->elements[q], plan.node(k), plan.band_limit()).adjoint();
+      out += rule->angles.weights[q] *
+             se2_iur(rule->elements[q], plan.node(k), plan.band_limit()).adjoint();
   }
   void apply_right_twisted(const SE2SpectrumPlan& plan, std::size_t first_node,
                            Eigen::MatrixXcd& rows, double omega) const override {
-    const auto rule = quadrature(plan, omega);
-    std::vector<cd> w(rule->elements.size());
-    for (std::size_t q = 0; q < w.size(); ++q)
-      w[q] = rule->weights[q] * std::polar(1.0, omega * rule->elements[q].theta());
-    apply_weighted_elements(plan, first_node, rows, rule->elements, w);
+    // The panels resolve U(c(e)^{-1}, p) for the plan; the twist e^{i omega e} is integrated
+    // exactly against its interpolant (oscillatory_weights), so every omega uses the same nodes.
+    const auto rule = quadrature(plan);
+    apply_weighted_elements(plan, first_node, rows, rule->elements,
+                            oscillatory_weights(rule->angles, omega));
   }
   cd twisted_orientation(double omega) const override {
-    // Integer frequencies: the model's own coefficients. Others: the quadrature, with panels that
-    // resolve e^{i omega e}.
+    // Integer frequencies: the model's own coefficients. Others: the oscillatory rule on panels
+    // that resolve the density.
     if (omega == std::round(omega) && std::abs(omega) < 1e9)
       return model_->fourier_coefficient(static_cast<int>(omega));
-    const AngleQuadrature q = angle_error_quadrature(*model_, 32.0 / (std::abs(omega) + 1.0));
     cd sum = 0.0;
-    for (std::size_t i = 0; i < q.nodes.size(); ++i)
-      sum += q.weights[i] * std::polar(1.0, omega * q.nodes[i]);
+    for (const cd& w : oscillatory_weights(coarse_, omega)) sum += w;
     return sum;
   }
   double max_abs_angle() const override { return support_; }
@@ -78,33 +78,30 @@ class ConjugatedRotation final : public TwistableFactor {
 
  private:
   struct Rule {
-    std::vector<SE2> elements;
-    std::vector<double> weights;
+    AngleQuadrature angles;
+    std::vector<SE2> elements;  // c(e_q)
   };
 
   SE2 element(double e) const { return conjugated_rotation(tx_, ty_, alpha_, e); }
 
-  /// The quadrature for the plan's resolution and |omega|, bucketed to powers of 2^(1/4) of the
-  /// highest frequency so that nearby twists share one rule. Cached; thread-safe.
-  std::shared_ptr<const Rule> quadrature(const SE2SpectrumPlan& plan, double omega) const {
-    const double frequency =
-        2.0 * plan.band_limit() + std::abs(omega) + plan.quadrature().pmax() * distance_ + 1.0;
+  /// The quadrature for the plan's resolution, bucketed to powers of 2^(1/4) of the highest
+  /// frequency 2M + p_max |t| + 1 of U(c(e)^{-1}, p) in e. Cached; thread-safe.
+  std::shared_ptr<const Rule> quadrature(const SE2SpectrumPlan& plan) const {
+    const double frequency = 2.0 * plan.band_limit() + plan.quadrature().pmax() * distance_ + 1.0;
     const double bucket = std::exp2(std::ceil(4.0 * std::log2(frequency)) / 4.0);
     std::lock_guard<std::mutex> lock(mutex_);
     auto it = rules_.find(bucket);
     if (it != rules_.end()) return it->second;
-    const AngleQuadrature q = angle_error_quadrature(*model_, 32.0 / bucket);
     auto rule = std::make_shared<Rule>();
-    for (std::size_t i = 0; i < q.nodes.size(); ++i) {
-      rule->elements.push_back(element(q.nodes[i]));
-      rule->weights.push_back(q.weights[i]);
-    }
+    rule->angles = angle_error_quadrature(*model_, 32.0 / bucket);
+    for (double e : rule->angles.nodes) rule->elements.push_back(element(e));
     return rules_.emplace(bucket, std::move(rule)).first->second;
   }
 
   double tx_, ty_, alpha_, distance_;
   AngleErrorModelPtr model_;
   double support_ = pi;
+  AngleQuadrature coarse_;
   mutable std::mutex mutex_;
   mutable std::map<double, std::shared_ptr<const Rule>> rules_;
 };

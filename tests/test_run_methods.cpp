@@ -29,6 +29,7 @@ std::string error_of(const std::string& text) {
 
 const std::string kRangeArm = R"(
 name: ranges
+units: {length: m, angle: deg}
 chain:
   links:
     - {length: 0.5, range: [-20, 40]}
@@ -65,7 +66,7 @@ TEST(RunConfigKeys, RangeIsAUniformJointAroundTheMidpoint) {
 }
 
 TEST(RunConfigKeys, RefusedCombinationsNameTheirField) {
-  const std::string head = "chain:\n  links:\n";
+  const std::string head = "units: {length: m, angle: deg}\nchain:\n  links:\n";
   const std::string grid = "grids:\n  orientation: {count: 8}\n";
   EXPECT_NE(error_of(head + "    - {length: 1, range: [0, 10], nominal_angle: 5}\n" + grid)
                 .find("links[0].range"),

@@ -9,6 +9,7 @@
 
 #include "kinerr/se2_accuracy.hpp"
 #include "kinerr/se2_chain.hpp"
+#include "kinerr/se2_queries.hpp"
 #include "kinerr/se2_sampling.hpp"
 #include "kinerr/se2_spectrum.hpp"
 
@@ -24,6 +25,8 @@ struct PolarGridSpec {
 };
 struct OrientationGridSpec {
   std::size_t count = 180;
+  /// [lo, hi] in rad (world orientation); empty: the whole circle [-pi, pi).
+  std::optional<std::pair<double, double>> range;
 };
 struct FullGridSpec {
   CartesianGridSpec plane;
@@ -36,6 +39,9 @@ struct FourierSpec {
   /// fourier.resolution.tolerance: band limit and p-grid from choose_resolution() (long chains)
   /// instead of band_limit and quadrature.
   std::optional<double> resolution_tolerance;
+  /// fourier.frame: "base" (the paper's product in the base frame) or "tool" (the error
+  /// g_nom^{-1} g in the nominal tool frame, se2_tool_frame.hpp: for small errors).
+  std::string frame = "base";
   /// fourier.tolerance / p_max / window / singular_terms / clamp_support / nonnegative
   /// (se2_accuracy.hpp): the accurate position path, error control and its options.
   FourierAccuracySpec accuracy;
@@ -66,6 +72,8 @@ struct RunConfig {
   std::optional<OrientationGridSpec> orientation;
   std::optional<FullGridSpec> full;
   OutputSpec outputs;
+  /// queries: tolerance questions answered from the Fourier transform (se2_queries.hpp).
+  std::optional<QuerySpec> queries;
 };
 
 /// Parses YAML text; `source` names it in messages.

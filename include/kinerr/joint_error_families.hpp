@@ -175,6 +175,13 @@ class EmpiricalAngleError final : public AngleErrorModel {
 struct AngleQuadrature {
   std::vector<double> nodes;
   std::vector<double> weights;
+  /// Panel structure, for oscillatory (Filon-type) weights: node q is Gauss point local[q] of
+  /// panel panel[q]; the panel spans centre +- half_width in the same angle as the nodes (no wrap
+  /// inside a panel unless straddles[panel]). weights[q] = density[q] * half_width * GL weight.
+  std::vector<int> panel, local;
+  std::vector<double> density;
+  std::vector<double> panel_centre, panel_half_width;
+  std::vector<bool> straddles;
   /// A bound on |e| over the support the rule covers (not just its nodes): pi if the support
   /// wraps around +-pi.
   double support_bound = 0.0;
@@ -195,6 +202,14 @@ struct AngleQuadrature {
 AngleQuadrature angle_error_quadrature(const AngleErrorModel& model, double max_panel);
 
 inline constexpr int kAngleQuadratureOrder = 32;
+
+/// Weights of the rule for E[e^{i omega e} h(e)] with h smooth on the panels (Filon-type: h is
+/// interpolated at the panel's Gauss points and e^{i omega e} integrated exactly against the
+/// interpolant), so that a large omega needs no finer panels: w_q(omega) = density[q] *
+/// half_width * e^{i omega centre} I_{local[q]}(omega * half_width), I_k(kappa) =
+/// int_{-1}^{1} e^{i kappa t} l_k(t) dt. Panels that straddle +-pi use e^{i omega e_q} times the
+/// plain weight. For omega = 0 these are `weights`.
+std::vector<std::complex<double>> oscillatory_weights(const AngleQuadrature& rule, double omega);
 inline constexpr std::size_t kMaxAngleQuadratureNodes = std::size_t{1} << 20;
 
 /// Gauss-Legendre nodes and weights on [-1, 1] (Newton on P_order; exact for our orders <= 256).

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "kinerr/grid.hpp"
@@ -12,6 +13,21 @@ namespace kinerr {
 
 struct CircleOverlay {
   double x = 0.0, y = 0.0, radius = 1.0;
+  std::string label;
+};
+
+/// A polyline drawn on every panel (the nominal arm: base, joints and tool point), with a dot at
+/// every vertex if `dots` (joints) and a square at the last one (the tool point).
+struct PolylineOverlay {
+  std::vector<std::pair<double, double>> points;
+  bool dots = true;
+  std::string label;
+};
+
+/// A contour line of each panel's density at `level` (e.g. a highest-density region's level),
+/// labelled at its furthest point in a direction that differs from contour to contour.
+struct ContourOverlay {
+  double level = 0.0;
   std::string label;
 };
 
@@ -24,6 +40,8 @@ struct DensityFigure {
   std::string title;
   std::vector<DensityPanel> panels;    ///< drawn left to right
   std::vector<CircleOverlay> circles;  ///< drawn on every panel
+  std::vector<ContourOverlay> contours;    ///< drawn on every panel (marching squares)
+  std::vector<PolylineOverlay> polylines;  ///< drawn on every panel, over the contours
   std::string length_unit = "m";
   std::string colorbar_label = "density";
   /// Plot window [x_min, x_max] x [y_min, y_max]; empty (min >= max) means the first panel's

@@ -4,12 +4,14 @@
 // `kinerr run` and `kinerr paper` execute, and what the Python module exposes.
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "kinerr/config.hpp"
 #include "kinerr/grid.hpp"
+#include "kinerr/se2_queries.hpp"
 
 namespace kinerr {
 
@@ -20,6 +22,10 @@ struct RunResult {
   std::map<std::string, std::map<std::string, GridDensity>> densities;
   /// Wall time of each method in seconds (all its grids, plan included).
   std::map<std::string, double> seconds;
+  /// The configuration's queries answered from the Fourier transform, and their Monte Carlo
+  /// counterparts when Monte Carlo is enabled.
+  std::optional<QueryAnswers> queries;
+  std::optional<QueryMonteCarlo> query_monte_carlo;
 };
 
 /// The grids a configuration asks for, empty (values allocated, zero).

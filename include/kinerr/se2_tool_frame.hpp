@@ -36,8 +36,9 @@ ToolFrameFactors factorize_tool_frame(const SE2Chain& chain);
 
 /// c(e) = h^{-1} R(e) h, e ~ model: the rotation by e about the point h^{-1}(0). Its Fourier
 /// matrix E[U(c(e)^{-1}, p)] is computed by angle_error_quadrature() over e with panels of width
-/// 32 / (2M + |omega| + p_max |t| + 1) (t the translation of h), as a weighted sum of fixed
-/// elements (apply_weighted_elements()). @throws InvalidInput for a null model.
+/// 32 / (2M + p_max |t| + 1) (t the translation of h), as a weighted sum of fixed elements
+/// (apply_weighted_elements()); twists e^{i omega e} use oscillatory_weights() on the same nodes.
+/// @throws InvalidInput for a null model.
 SE2FactorPtr make_conjugated_rotation(const SE2& h, AngleErrorModelPtr model);
 
 }  // namespace kinerr

@@ -73,15 +73,78 @@ check_bad() {
   grep -qF -- "$name.yaml" "$work/$name.err" || fail "$name: message does not name the file"
   [ ! -e "$work/bad-$name" ] || [ -z "$(ls -A "$work/bad-$name")" ] || fail "$name: left output behind"
 }
+units="units: {length: m, angle: deg}"
 check_bad malformed "malformed YAML" "chain: [oops"
-check_bad unknown_key "chain.link" "chain: {link: []}
+check_bad unknown_key "chain.link" "$units
+chain: {link: []}
 grids: {orientation: {count: 4}}"
-check_bad negative_stddev "links[0].joint_error.stddev" "chain: {links: [{length: 1, joint_error: {family: wrapped_normal, stddev: -1}}]}
+check_bad negative_stddev "links[0].joint_error.stddev" "$units
+chain: {links: [{length: 1, joint_error: {family: wrapped_normal, stddev: -1}}]}
 grids: {orientation: {count: 4}}"
-check_bad nan_angle "links[0].nominal_angle" "chain: {links: [{length: 1, nominal_angle: .nan}]}
+check_bad nan_angle "links[0].nominal_angle" "$units
+chain: {links: [{length: 1, nominal_angle: .nan}]}
 grids: {orientation: {count: 4}}"
-check_bad impossible_grid "grids.cartesian.count" "chain: {links: [{length: 1}]}
+check_bad impossible_grid "grids.cartesian.count" "$units
+chain: {links: [{length: 1}]}
 grids: {cartesian: {x: [-1, 1], y: [-1, 1], count: 0}}"
+# Error families, link errors, queries, units.
+check_bad unknown_family "links[0].joint_error.family" "$units
+chain: {links: [{length: 1, joint_error: {family: triangular, width: 2}}]}
+grids: {orientation: {count: 4}}"
+check_bad negative_width "links[0].joint_error.width" "$units
+chain: {links: [{length: 1, joint_error: {family: uniform, width: -0.5}}]}
+grids: {orientation: {count: 4}}"
+check_bad negative_length_deviation "links[0].length_error.stddev" "$units
+chain: {links: [{length: 1, length_error: {family: normal, stddev: -0.01}}]}
+grids: {orientation: {count: 4}}"
+printf 'x,y,theta\n' > "$work/empty-frames.csv"
+check_bad empty_sample_file "links[0].end_frame_error.file" "$units
+chain: {links: [{length: 1, end_frame_error: {file: $work/empty-frames.csv}}]}
+grids: {orientation: {count: 4}}"
+check_bad mixture_weights "links[0].joint_error.components" "$units
+chain: {links: [{length: 1, joint_error: {family: mixture, components: [{weight: 0.6, family: uniform, width: 1},
+                                                                        {weight: 0.3, family: von_mises, kappa: 40}]}}]}
+grids: {orientation: {count: 4}}"
+check_bad units_missing "units" "chain: {links: [{length: 1}]}
+grids: {orientation: {count: 4}}"
+check_bad units_unknown "units.length" "units: {length: furlong, angle: deg}
+chain: {links: [{length: 1}]}
+grids: {orientation: {count: 4}}"
+check_bad eps_not_positive "queries.eps" "$units
+chain: {links: [{length: 1, joint_error: {family: von_mises, stddev: 2}}]}
+grids: {orientation: {count: 4}}
+queries: {eps: [0.1, 0]}"
+
+# Queries: the report holds each answer with its Monte Carlo estimate and z, the table prints them.
+cat > "$work/queries.yaml" <<'YAML'
+name: queries
+units: {length: mm, angle: deg}
+chain:
+  links:
+    - {length: 300, nominal_angle: 30, joint_error: {family: von_mises, stddev: 0.05}, length_error: {family: uniform, width: 0.1}}
+    - {length: 200, nominal_angle: 80, joint_error: {family: uniform, width: 0.1}}
+fourier: {frame: tool, band_limit: 40, p_grid: {rule: gauss_legendre, p_max: 40, panels: 6, order: 10}}
+methods: {fourier: true, monte_carlo: {samples: 200000, seed: 3}}
+grids: {cartesian: {x: [190.4, 192.4], y: [336.9, 338.9], count: 40}}
+queries: {eps: [0.2, 0.4], delta: 0.05, hdr: [0.5, 0.9], hdr_grid: 61}
+YAML
+if ! "$kinerr" run "$work/queries.yaml" --out "$work/queries-out" > "$work/queries.stdout" 2> "$work/queries.stderr"; then
+  fail "queries config exited non-zero: $(cat "$work/queries.stderr")"
+fi
+grep -q "P(|x - x0| < 0.2 mm)" "$work/queries.stdout" || fail "summary lacks the disc query: $(cat "$work/queries.stdout")"
+grep -q "highest-density region 90 %" "$work/queries.stdout" || fail "summary lacks the HDR line"
+if ! /usr/bin/python3 - "$work/queries-out/queries-report.json" <<'PY'
+import json, sys
+q = json.load(open(sys.argv[1]))["queries"]
+assert q["units"] == {"length": "mm", "angle": "deg"}, q["units"]
+assert len(q["disc"]) == 2 and len(q["joint"]) == 2 and len(q["hdr"]) == 2 and len(q["radii"]) == 4
+for entry in q["disc"] + q["joint"]:
+    assert 0 < entry["probability"] < 1 and "z" in entry and entry["standard_error"] > 0, entry
+assert abs(q["joint"][0]["delta"] - 0.05) < 1e-12, "delta is reported in the file's angle unit"
+assert "covariance" in q["moments"] and "monte_carlo" in q["moments"]
+PY
+then fail "queries report check"; fi
+[ -s "$work/queries-out/queries-position.png" ] || fail "missing queries-position.png"
 "$kinerr" run "$work/does-not-exist.yaml" > /dev/null 2> "$work/missing.err"
 [ $? = 2 ] || fail "missing file: exit code not 2"
 "$kinerr" frobnicate > /dev/null 2>&1

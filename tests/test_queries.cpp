@@ -1,0 +1,201 @@
+// Tolerance queries (se2_queries.hpp): the closed-form disc probability against the synthesized
+// density integrated over the disc by a polar Gauss rule; moments against the closed form of a
+// one-link arm; the joint (disc x orientation window) probability computed two independent ways
+// (integer rows in the base frame, twisted transforms with oscillatory weights in the tool
+// frame); every query against a seeded Monte Carlo run with tolerances from its standard errors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+#include <memory>
+#include <numbers>
+#include <vector>
+
+#include "kinerr/errors.hpp"
+#include "kinerr/joint_error_families.hpp"
+#include "kinerr/se2_chain.hpp"
+#include "kinerr/se2_link_error.hpp"
+#include "kinerr/se2_queries.hpp"
+#include "kinerr/se2_synthesis.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+using namespace kinerr;
+constexpr double pi = std::numbers::pi;
+constexpr double arcmin = pi / (180.0 * 60.0);
+
+// Monte Carlo comparisons: |Fourier - MC| <= kSigmas standard errors. With ~30 comparisons per
+// test, 4.5 sigma gives a false-alarm chance of ~2e-4 (seeds fixed, so the outcome is
+// reproducible); the Fourier errors at these resolutions are below 0.3 standard errors.
+constexpr double kSigmas = 4.5;
+
+TEST(Queries, DiscFormulaEqualsTheDensityIntegratedOverTheDisc) {
+  // The paper's arm (sigma^2 = 0.1, eq. 9): P(|x - x0| < eps) from rhohat_00 of the shifted
+  // product against a polar Gauss rule (64 radii x 256 angles) on the synthesized density. The
+  // discs stay within 1.4 < r < 2.8, where the density is smooth, so the rule is exact to ~1e-10.
+  const SE2Chain chain = paper_chain(0.1, 3);
+  const SE2SpectrumPlan plan(40, RadialQuadrature::gauss_legendre(60.0, 40, 10));
+  const PoseModel model = base_frame_model(chain);
+  const SE2PositionDensity density(plan, plan.position_row(model.factors), 3.5);
+  const Eigen::Vector2d x0(1.2, 1.7);
+  std::vector<double> gx, gw;
+  gauss_legendre_rule(64, gx, gw);
+  for (double eps : {0.1, 0.3, 0.6}) {
+    double integral = 0.0;
+    for (std::size_t i = 0; i < gx.size(); ++i) {
+      const double r = 0.5 * eps * (gx[i] + 1.0);
+      for (int l = 0; l < 256; ++l) {
+        const double a = 2 * pi * l / 256;
+        integral += 0.5 * eps * gw[i] * r * (2 * pi / 256) *
+                    density(x0.x() + r * std::cos(a), x0.y() + r * std::sin(a));
+      }
+    }
+    const double closed = disc_probabilities(plan, model, x0, std::vector<double>{eps})[0];
+    EXPECT_NEAR(closed, integral, 1e-9) << "eps " << eps;
+  }
+}
+
+TEST(Queries, MomentsOfOneLinkAreTheClosedForm) {
+  // x = L e^{i (theta0 + e)}: E[z] = L e^{i theta0} c_1, E|z|^2 = L^2, E[z^2] = L^2 e^{2 i theta0}
+  // c_2.
+  const double length = 0.7, theta0 = 0.4;
+  const auto model_error = std::make_shared<VonMises>(5.0);
+  SE2Chain chain;
+  chain.links.push_back({length, theta0, model_error, nullptr, nullptr});
+  const SE2SpectrumPlan plan(16, RadialQuadrature::gauss_legendre(40.0, 8, 10));
+  QuerySpec spec;
+  spec.target = SE2(0.0, 0.0, 0.0);
+  spec.eps = {0.2};
+  spec.hdr_probabilities = {};
+  const QueryAnswers a = answer_queries(plan, base_frame_model(chain), spec);
+  const std::complex<double> c1 = model_error->fourier_coefficient(1),
+                             c2 = model_error->fourier_coefficient(2);
+  const std::complex<double> mean = length * std::polar(1.0, theta0) * c1;
+  const std::complex<double> second =
+      length * length * std::polar(1.0, 2 * theta0) * c2 - mean * mean;
+  const double trace = length * length - std::norm(mean);
+  // Richardson from p R = 0.02 and 0.01: neglected terms ~ (pR)^4 / 1000 ~ 1e-10 relative.
+  constexpr double kMomentTol = 1e-9;
+  EXPECT_NEAR(a.moments.mean.x(), mean.real(), kMomentTol);
+  EXPECT_NEAR(a.moments.mean.y(), mean.imag(), kMomentTol);
+  EXPECT_NEAR(a.moments.covariance(0, 0), 0.5 * (trace + second.real()), kMomentTol);
+  EXPECT_NEAR(a.moments.covariance(1, 1), 0.5 * (trace - second.real()), kMomentTol);
+  EXPECT_NEAR(a.moments.covariance(0, 1), 0.5 * second.imag(), kMomentTol);
+  EXPECT_NEAR(std::abs(a.moments.orientation - std::polar(1.0, theta0) * c1), 0.0, 1e-14);
+}
+
+TEST(Queries, BaseAndToolFrameGiveTheSameAnswers) {
+  // Two exact factorizations, two ways of integrating the orientation window: integer rows of
+  // the base-frame product versus twisted tool-frame transforms with oscillatory weights on a
+  // period just above the orientation's support. A coarse p-grid: the two must agree with each
+  // other, not with the true density.
+  SE2Chain chain;
+  chain.base = SE2(0.05, 0.0, 0.1);
+  chain.tool = SE2(0.04, 0.01, 0.0);
+  chain.links.push_back({0.6, 0.5, std::make_shared<VonMises>(400.0),
+                         std::make_shared<NormalLengthError>(0.01), nullptr});
+  chain.links.push_back({0.4, 0.9, std::make_shared<UniformBacklash>(0.1), nullptr, nullptr});
+  const SE2 nominal = chain.nominal_end_pose();
+  QuerySpec spec;
+  spec.target = SE2(nominal.x() + 0.01, nominal.y() - 0.02, nominal.theta() + 0.02);
+  spec.eps = {0.03, 0.08};
+  spec.delta = {0.03, 0.1};
+  spec.hdr_probabilities = {};
+  // The same p-grid (p_max = 40/m, panels of 2.7/m) for both. Base frame: M = 160, above p_max
+  // * (reach 1.1 m) and above the orientation harmonics the window sum needs (the orientation's
+  // spread 0.06 rad: |m| <~ 8 / 0.06); tool frame: M = 40 > p_max * 0.45 m (the error's support).
+  const RadialQuadrature grid = RadialQuadrature::gauss_legendre(40.0, 15, 10);
+  const SE2SpectrumPlan base_plan(160, grid);
+  const SE2SpectrumPlan tool_plan(40, grid);
+  const QueryAnswers b = answer_queries(base_plan, base_frame_model(chain), spec);
+  const QueryAnswers t = answer_queries(tool_plan, tool_frame_model(chain), spec);
+  // Truncation of the two products differs at ~1e-7; the joint sums stop at 1e-6 per term.
+  for (std::size_t i = 0; i < b.disc.size(); ++i)
+    EXPECT_NEAR(b.disc[i].probability, t.disc[i].probability, 1e-6);
+  for (std::size_t i = 0; i < b.joint.size(); ++i)
+    EXPECT_NEAR(b.joint[i].probability, t.joint[i].probability, 1e-5);
+  EXPECT_LT((b.moments.mean - t.moments.mean).norm(), 1e-8);
+  EXPECT_LT((b.moments.covariance - t.moments.covariance).norm(), 1e-8);
+}
+
+TEST(Queries, OscillatoryWeightsIntegrateFastTwistsExactly) {
+  // E[e^{i omega e}] for omega far beyond what the panels resolve: uniform backlash of width w
+  // (sin(omega w/2)/(omega w/2)) and a narrow wrapped normal (e^{-omega^2 s^2/2}).
+  const UniformBacklash uniform(0.02);
+  const WrappedNormal normal = WrappedNormal::standard(0.01);
+  const AngleQuadrature qu = angle_error_quadrature(uniform, 1.0),
+                        qn = angle_error_quadrature(normal, 1.0);
+  for (double omega : {0.5, 37.0, 1234.5, 98765.0}) {
+    std::complex<double> su = 0.0, sn = 0.0;
+    for (const auto& w : oscillatory_weights(qu, omega)) su += w;
+    for (const auto& w : oscillatory_weights(qn, omega)) sn += w;
+    EXPECT_NEAR(std::abs(su - std::sin(0.01 * omega) / (0.01 * omega)), 0.0, 1e-13) << omega;
+    EXPECT_NEAR(std::abs(sn - std::exp(-0.5 * omega * omega * 1e-4)), 0.0, 1e-13) << omega;
+  }
+}
+
+/// Every query of `spec` against a seeded Monte Carlo run.
+void expect_agreement(const QuerySpec& spec, const QueryAnswers& a, const SE2Chain& chain,
+                      std::uint64_t samples) {
+  MonteCarloOptions options;
+  options.samples = samples;
+  options.seed = 42;
+  const QueryMonteCarlo mc = monte_carlo_queries(factorize(chain), spec, a, options);
+  const auto comparisons = compare_queries(spec, a, mc);
+  EXPECT_GT(comparisons.size(), 10u);
+  for (const auto& c : comparisons)
+    EXPECT_LE(std::abs(c.z), kSigmas) << c.name << ": Fourier " << c.fourier << " MC "
+                                      << c.monte_carlo << " +- " << c.standard_error;
+}
+
+TEST(Queries, ScaraInMillimetresAgreesWithMonteCarlo) {
+  // Two links (325, 275 mm), uniform backlash of 2 arc-minutes per joint, normal length errors of
+  // 25 um: a spread of ~0.1 mm, so the tool frame with p_max = 120/mm (~6/25 um), M = 50.
+  SE2Chain chain;
+  chain.length_unit = "mm";
+  chain.links.push_back({325, 20 * pi / 180, std::make_shared<UniformBacklash>(2 * arcmin),
+                         std::make_shared<NormalLengthError>(0.025), nullptr});
+  chain.links.push_back({275, 70 * pi / 180, std::make_shared<UniformBacklash>(2 * arcmin),
+                         std::make_shared<NormalLengthError>(0.025), nullptr});
+  QuerySpec spec;
+  spec.target = chain.nominal_end_pose();
+  spec.eps = {0.05, 0.1};
+  spec.delta = {1 * arcmin};
+  spec.hdr_grid_count = 121;
+  const SE2SpectrumPlan plan(50, RadialQuadrature::gauss_legendre(120.0, 10, 10));
+  const QueryAnswers a = answer_queries(plan, tool_frame_model(chain), spec);
+  EXPECT_TRUE(a.warnings.empty());
+  expect_agreement(spec, a, chain, 2'000'000);
+}
+
+TEST(Queries, BadSpecificationsAreRefusedNamingTheField) {
+  auto field_of = [](QuerySpec spec) -> std::string {
+    try {
+      spec.validate();
+    } catch (const InvalidInput& e) {
+      return e.field();
+    }
+    return "";
+  };
+  QuerySpec good;
+  good.eps = {0.1};
+  EXPECT_EQ(field_of(good), "");
+  QuerySpec s = good;
+  s.eps = {0.0};
+  EXPECT_EQ(field_of(s), "queries.eps");
+  s = good;
+  s.eps = {-1.0};
+  EXPECT_EQ(field_of(s), "queries.eps");
+  s = good;
+  s.delta = {std::nan("")};
+  EXPECT_EQ(field_of(s), "queries.delta");
+  s = good;
+  s.radius_probabilities = {1.0};
+  EXPECT_EQ(field_of(s), "queries.radii");
+  s = good;
+  s.hdr_probabilities = {0.0};
+  EXPECT_EQ(field_of(s), "queries.hdr");
+}
+
+}  // namespace
