@@ -79,27 +79,41 @@ ChiSquare chi_square(const GridDensity& monte_carlo, const std::vector<double>& 
   return out;
 }
 
-/// Cell probabilities of a position density on a cartesian or polar grid: 4 x 4 Gauss-Legendre
-/// points per cell (the point values of a Fourier density are not cell averages). Accurate where
-/// the density is smooth within each cell, so grids must not cut through an edge of the density.
+/// Cell probabilities of a position density (the point values of a Fourier density are not cell
+/// averages). Cartesian cells: 4 x 4 Gauss-Legendre points, accurate where the density is smooth
+/// within a cell. Polar cells (used where the density falls steeply to an edge at the outer radius,
+/// and rings there on the scale 1/p_max): 8 x 8 equal sub-cells, whose midpoints average the
+/// ringing instead of sampling it at a few nodes (measured on the ten-link workspace with four
+/// seeds: chi-square / dof 0.98-1.13 against 1.29-1.51 with 4 x 4 Gauss-Legendre points).
 std::vector<double> cell_probabilities(const SE2PositionDensity& density, const GridDensity& grid) {
+  const Axis &a0 = grid.axes[0], &a1 = grid.axes[1];
+  std::vector<double> out(grid.size());
+  if (grid.kind == GridKind::polar_rphi) {
+    constexpr int kSub = 8;
+    for (std::size_t i = 0; i < a0.count; ++i)
+      for (std::size_t j = 0; j < a1.count; ++j) {
+        double sum = 0.0;
+        for (int a = 0; a < kSub; ++a)
+          for (int b = 0; b < kSub; ++b) {
+            const double r = a0.value(i) + a0.step * ((a + 0.5) / kSub - 0.5);
+            const double phi = a1.value(j) + a1.step * ((b + 0.5) / kSub - 0.5);
+            sum += r * density(r * std::cos(phi), r * std::sin(phi));
+          }
+        out[i * a1.count + j] = sum * a0.step * a1.step / (kSub * kSub);
+      }
+    return out;
+  }
   const double x[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
                        0.8611363115940526};
   const double w[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
                        0.3478548451374538};
-  const bool polar = grid.kind == GridKind::polar_rphi;
-  const Axis &a0 = grid.axes[0], &a1 = grid.axes[1];
-  std::vector<double> out(grid.size());
   for (std::size_t i = 0; i < a0.count; ++i)
     for (std::size_t j = 0; j < a1.count; ++j) {
       double sum = 0.0;
       for (int a = 0; a < 4; ++a)
-        for (int b = 0; b < 4; ++b) {
-          const double u = a0.value(i) + 0.5 * a0.step * x[a],
-                       v = a1.value(j) + 0.5 * a1.step * x[b];
-          sum +=
-              w[a] * w[b] * (polar ? u * density(u * std::cos(v), u * std::sin(v)) : density(u, v));
-        }
+        for (int b = 0; b < 4; ++b)
+          sum += w[a] * w[b] *
+                 density(a0.value(i) + 0.5 * a0.step * x[a], a1.value(j) + 0.5 * a1.step * x[b]);
       out[i * a1.count + j] = sum * 0.25 * a0.step * a1.step;
     }
   return out;
@@ -444,6 +458,8 @@ TEST(WorkspaceDensity, ThreeLinkArmWithFullRangeJointsMatchesMonteCarlo) {
   const ChiSquare chi = chi_square(grids[0], probability, kSamples);
   EXPECT_GE(chi.dof, 28.0);
   EXPECT_LT(chi.statistic, chi_square_limit(chi.dof)) << "dof " << chi.dof;
+  ::testing::Test::RecordProperty(
+      "chi_square", std::to_string(chi.statistic) + " / dof " + std::to_string(chi.dof));
   double mass = core;
   for (double q : probability) mass += q;
   EXPECT_NEAR(mass, 1.0, 1e-6);
