@@ -321,21 +321,107 @@ constexpr int kMaxToroidalBand = kMaxBandLimit;
 
 }  // namespace
 
+namespace {
+
+/// J_{k+1/2}(x) for k = 0..count-1 (x > 0) from the spherical Bessel functions, J_{k+1/2}(x) =
+/// sqrt(2x/pi) j_k(x): the upward recurrence j_{k+1} = (2k+1)/x j_k - j_{k-1} from j_0 = sin x/x,
+/// j_1 = sin x/x^2 - cos x/x where it is stable (k < x), Miller's downward recurrence normalised by
+/// sum_k (2k+1) j_k^2 = 1 for the orders above x.
+void bessel_j_half_orders(int count, double x, double* out) {
+  const double scale = std::sqrt(2.0 * x / pi);
+  const int upward = std::min(count, static_cast<int>(std::floor(x)) + 1);
+  double previous = std::sin(x) / x, current = std::sin(x) / (x * x) - std::cos(x) / x;
+  for (int k = 0; k < upward; ++k) {
+    if (k == 0)
+      out[0] = previous * scale;
+    else if (k == 1)
+      out[1] = current * scale;
+    else {
+      const double next = (2.0 * (k - 1) + 1.0) / x * current - previous;
+      previous = current;
+      current = next;
+      out[k] = current * scale;
+    }
+  }
+  if (upward >= count) return;
+  const int start =
+      count + 20 + static_cast<int>(std::ceil(2.0 * std::sqrt(static_cast<double>(count) + x)));
+  std::vector<double> j(static_cast<std::size_t>(start) + 2, 0.0);
+  j[static_cast<std::size_t>(start)] = 1.0;
+  double norm = 0.0;
+  for (int k = start; k >= 1; --k) {
+    j[static_cast<std::size_t>(k - 1)] =
+        (2.0 * k + 1.0) / x * j[static_cast<std::size_t>(k)] - j[static_cast<std::size_t>(k + 1)];
+    if (std::abs(j[static_cast<std::size_t>(k - 1)]) > 1e140)  // squares summed below
+      for (int i = k - 1; i <= start; ++i) j[static_cast<std::size_t>(i)] *= 1e-140;
+  }
+  for (int k = 0; k <= start; ++k)
+    norm += (2.0 * k + 1.0) * j[static_cast<std::size_t>(k)] * j[static_cast<std::size_t>(k)];
+  const double factor = scale / std::sqrt(norm);
+  for (int k = upward; k < count; ++k) out[k] = j[static_cast<std::size_t>(k)] * factor;
+}
+
+bool integral(double mu) { return mu == std::floor(mu); }
+
+/// (1 - rho^2)^mu for the Sonine terms: exact integer powers, pow for half-integers.
+double sonine_power(double one_minus_rho2, double mu) {
+  return integral(mu) ? integer_power(one_minus_rho2, static_cast<int>(mu))
+                      : std::pow(one_minus_rho2, mu);
+}
+
+/// T_m(p) of `term` for m = 0..band into out[0..band].
+void term_transforms(const SingularTerm& term, int band, double p, double* out,
+                     std::vector<double>& scratch) {
+  if (term.kind == SingularTerm::Kind::logarithmic) {
+    if (!(p > 0.0)) {
+      for (int m = 0; m <= band; ++m) out[m] = 0.0;
+      return;
+    }
+    scratch.resize(static_cast<std::size_t>(band) + 1);
+    bessel_j_orders(band, p * term.radius, scratch);
+    for (int m = 0; m <= band; ++m) out[m] = scratch[static_cast<std::size_t>(m)] / p;
+    return;
+  }
+  const double mu = term.exponent;
+  const double factor = std::pow(2.0, mu) * std::tgamma(mu + 1.0) * term.radius * term.radius;
+  const double x = p * term.radius;
+  if (x == 0.0) {
+    for (int m = 0; m <= band; ++m)
+      out[m] = m == 0 ? factor / (std::pow(2.0, mu + 1.0) * std::tgamma(mu + 2.0)) : 0.0;
+    return;
+  }
+  // J_{m + mu + 1}(x) / x^(mu + 1): integer orders m + mu + 1, or half-integer k + 1/2 with
+  // k = m + mu + 1/2.
+  const double power =
+      integral(mu) ? integer_power(x, static_cast<int>(mu) + 1) : std::pow(x, mu + 1.0);
+  if (integral(mu)) {
+    const int shift = static_cast<int>(mu) + 1;
+    scratch.resize(static_cast<std::size_t>(band + shift) + 1);
+    bessel_j_orders(band + shift, x, scratch);
+    for (int m = 0; m <= band; ++m)
+      out[m] = factor * scratch[static_cast<std::size_t>(m + shift)] / power;
+  } else {
+    const int shift = static_cast<int>(std::lround(mu + 0.5));  // k = m + shift
+    scratch.resize(static_cast<std::size_t>(band + shift) + 1);
+    bessel_j_half_orders(band + shift + 1, x, scratch.data());
+    for (int m = 0; m <= band; ++m)
+      out[m] = factor * scratch[static_cast<std::size_t>(m + shift)] / power;
+  }
+}
+
+}  // namespace
+
 double SingularTerm::transform(int m, double p) const {
-  if (kind == Kind::logarithmic) return p > 0.0 ? bessel_j(m, p * radius) / p : 0.0;
-  const int shift = static_cast<int>(std::lround(exponent)) + 1;
-  const double factor = std::pow(2.0, exponent) * std::tgamma(exponent + 1.0) * radius * radius;
-  const double x = p * radius;
-  if (x == 0.0) return m == 0 ? factor / (std::pow(2.0, shift) * std::tgamma(exponent + 2.0)) : 0.0;
-  return factor * bessel_j(m + shift, x) / std::pow(x, shift);
+  std::vector<double> out(static_cast<std::size_t>(m) + 1), scratch;
+  term_transforms(*this, m, p, out.data(), scratch);
+  return out[static_cast<std::size_t>(m)];
 }
 
 double SingularTerm::radial(int m, double r) const {
   if (kind == Kind::sonine) {
     if (!(r < radius)) return 0.0;
     const double rho = r / radius;
-    return integer_power(rho, m) *
-           integer_power(1.0 - rho * rho, static_cast<int>(std::lround(exponent)));
+    return integer_power(rho, m) * sonine_power(1.0 - rho * rho, exponent);
   }
   if (r <= 0.0) return m == 0 ? 1.0 / radius : 0.0;
   if (m > kMaxToroidalBand) throw InvalidInput("band_limit", "too large for the logarithmic term");
@@ -360,32 +446,18 @@ Eigen::MatrixXcd SingularExpansion::transform_row(const RadialQuadrature& quadra
   Eigen::MatrixXcd row =
       Eigen::MatrixXcd::Zero(static_cast<Eigen::Index>(quadrature.size()), 2 * band + 1);
   if (terms.empty()) return row;
-  std::vector<double> bessel;
-  for (const SingularTerm& term : terms) {
-    const bool log = term.kind == SingularTerm::Kind::logarithmic;
-    const int shift = log ? 0 : static_cast<int>(std::lround(term.exponent)) + 1;
-    const double factor = log ? 1.0
-                              : std::pow(2.0, term.exponent) * std::tgamma(term.exponent + 1.0) *
-                                    term.radius * term.radius;
-    bessel.resize(static_cast<std::size_t>(band + shift) + 1);
+  std::vector<double> values(static_cast<std::size_t>(band) + 1), scratch;
+  for (const SingularTerm& term : terms)
     for (std::size_t k = 0; k < quadrature.size(); ++k) {
-      const double p = quadrature.nodes[k];
-      const double x = p * term.radius;
-      if (x > 0.0) bessel_j_orders(band + shift, x, bessel);
+      term_transforms(term, band, quadrature.nodes[k], values.data(), scratch);
       for (int n = -band; n <= band; ++n) {
         const int m = std::abs(n);
-        double t;
-        if (x > 0.0)
-          t = log ? bessel[static_cast<std::size_t>(m)] / p
-                  : factor * bessel[static_cast<std::size_t>(m + shift)] / integer_power(x, shift);
-        else
-          t = term.transform(m, 0.0);
         const cd c = n >= 0 ? term.coefficients[static_cast<std::size_t>(n)]
                             : std::conj(term.coefficients[static_cast<std::size_t>(m)]);
-        row(static_cast<Eigen::Index>(k), n + band) += i_power(n) * row_sign(n) * c * t;
+        row(static_cast<Eigen::Index>(k), n + band) +=
+            i_power(n) * row_sign(n) * c * values[static_cast<std::size_t>(m)];
       }
     }
-  }
   return row;
 }
 
@@ -395,7 +467,7 @@ void SingularExpansion::add_radial(double r, cd* b) const {
     if (term.kind == SingularTerm::Kind::sonine) {
       if (!(r < term.radius)) continue;
       const double rho = r / term.radius;
-      double power = integer_power(1.0 - rho * rho, static_cast<int>(std::lround(term.exponent)));
+      double power = sonine_power(1.0 - rho * rho, term.exponent);
       for (int n = 0; n <= band_limit; ++n) {
         b[n] += term.coefficients[static_cast<std::size_t>(n)] * power;
         power *= rho;
@@ -436,11 +508,9 @@ SingularExpansion boundary_expansion(const CanonicalChain& chain, int band_limit
   SingularExpansion expansion;
   expansion.band_limit = band_limit;
   const std::size_t k = chain.position_joints();
-  if (k < 3 || k % 2 == 0) {
+  if (k < 2) {
     expansion.note =
-        "no boundary term: it needs an odd number >= 3 of random joints that move the "
-        "end point (integer Bessel orders); this chain has " +
-        std::to_string(k);
+        "no boundary term: it needs at least two random joints that move the end point";
     return expansion;
   }
   for (std::size_t j = 0; j < k; ++j)
@@ -543,22 +613,14 @@ void fit_fold_terms(const CanonicalChain& chain, SingularExpansion& expansion, d
   const auto width = static_cast<Eigen::Index>(basis.size());
   // Basis transforms for every order at once: one Bessel sweep per sample and basis radius.
   std::vector<Eigen::MatrixXd> a(static_cast<std::size_t>(band) + 1, Eigen::MatrixXd(count, width));
-  std::vector<double> bessel(static_cast<std::size_t>(band) + 4);
-  for (Eigen::Index t = 0; t < width; ++t) {
-    const SingularTerm& term = basis[static_cast<std::size_t>(t)].term;
-    const bool log = term.kind == SingularTerm::Kind::logarithmic;
-    const int shift = log ? 0 : static_cast<int>(std::lround(term.exponent)) + 1;
-    const double factor = log ? 1.0
-                              : std::pow(2.0, term.exponent) * std::tgamma(term.exponent + 1.0) *
-                                    term.radius * term.radius;
+  std::vector<double> values(static_cast<std::size_t>(band) + 1), scratch;
+  for (Eigen::Index t = 0; t < width; ++t)
     for (Eigen::Index k = 0; k < count; ++k) {
-      const double p = samples.nodes[static_cast<std::size_t>(k)], x = p * term.radius;
-      bessel_j_orders(band + shift, x, bessel);
-      const double scale = log ? 1.0 / p : factor / integer_power(x, shift);
+      term_transforms(basis[static_cast<std::size_t>(t)].term, band,
+                      samples.nodes[static_cast<std::size_t>(k)], values.data(), scratch);
       for (int n = 0; n <= band; ++n)
-        a[static_cast<std::size_t>(n)](k, t) = scale * bessel[static_cast<std::size_t>(n + shift)];
+        a[static_cast<std::size_t>(n)](k, t) = values[static_cast<std::size_t>(n)];
     }
-  }
   for (int n = 0; n <= band; ++n) {
     Eigen::MatrixXd& an = a[static_cast<std::size_t>(n)];
     Eigen::VectorXd norms(width);

@@ -135,24 +135,29 @@ TEST(HybridQuadrature, IntegratesAGaussianBesselProductToRounding) {
 
 // ----- singular terms --------------------------------------------------------------------------
 TEST(SingularTerm, SonineTransformMatchesTheHankelIntegral) {
+  // int_0^R (r/R)^m (1 - r^2/R^2)^mu J_m(p r) r dr with r = R sin(tau): the integrand
+  // R^2 sin^(m+1) cos^(2 mu + 1) J_m(p R sin) is smooth for the integer and half-integer mu used.
   std::vector<double> gx, gw;
   gauss_legendre(400, gx, gw);
-  for (double mu : {0.0, 1.0})
-    for (int m : {0, 3})
-      for (double p : {0.7, 13.1}) {
+  for (double mu : {-0.5, 0.0, 0.5, 1.0, 1.5})
+    for (int m : {0, 3, 8})
+      for (double p : {0.7, 13.1, 90.0}) {
         SingularTerm term;
         term.kind = SingularTerm::Kind::sonine;
         term.radius = 1.7;
         term.exponent = mu;
         double integral = 0.0;
         for (std::size_t i = 0; i < gx.size(); ++i) {
-          const double r = 0.5 * term.radius * (1.0 + gx[i]);
-          integral +=
-              0.5 * term.radius * gw[i] * term.radial(m, r) * std::cyl_bessel_j(m, p * r) * r;
+          const double tau = 0.25 * pi * (1.0 + gx[i]);
+          const double r = term.radius * std::sin(tau);
+          integral += 0.25 * pi * gw[i] * term.radius * term.radius *
+                      std::pow(std::sin(tau), m + 1) * std::pow(std::cos(tau), 2 * mu + 1) *
+                      std::cyl_bessel_j(m, p * r);
         }
-        constexpr double kQuadrature = 1e-12;  // 400-point Gauss on a smooth integrand
-        EXPECT_TRUE(RelativelyNear(term.transform(m, p), integral, kQuadrature, 1e-6))
-            << mu << " " << m << " " << p;
+        // 400-point Gauss on a smooth integrand; absolute floor on the scale R^2 ~ 3 of the values.
+        constexpr double kQuadrature = 1e-11;
+        EXPECT_TRUE(RelativelyNear(term.transform(m, p), integral, kQuadrature, 1e-3))
+            << "mu " << mu << " m " << m << " p " << p;
       }
 }
 
@@ -209,15 +214,35 @@ TEST(BoundaryExpansion, LeadingTermIsTheExactDensityAtTheBoundary) {
           << "phi " << phi;
     }
   }
+  // Two random joints: p(R - t) ~ S (2t/R)^(-1/2), against the 2R closed form.
   SE2Chain two;
-  two.links = {{1.0, 0.0, wn(10)}, {1.0, 0.0, wn(10)}};
-  EXPECT_TRUE(kinerr::boundary_expansion(kinerr::canonical_chain(two), 10).empty());
+  two.links = {{0.7, 20 * deg, wn(25)}, {0.4, 10 * deg, wn(15)}};
+  const SE2ExactDensity exact(two);
+  const kinerr::SingularExpansion e = kinerr::boundary_expansion(exact.canonical(), 40);
+  ASSERT_EQ(e.terms.size(), 1u);
+  EXPECT_EQ(e.terms[0].exponent, -0.5);
+  const double reach = exact.canonical().reach();
+  for (double phi = -pi; phi < pi; phi += 0.1) {
+    constexpr double kEps = 1e-8;
+    const double r = reach * (1.0 - kEps);
+    const double x = r * std::cos(phi), y = r * std::sin(phi);
+    EXPECT_TRUE(RelativelyNear(exact.canonical_position(x, y), e.value(r, phi), 1e-5,
+                               1e-3 * e.value(r, 0.35)))
+        << "phi " << phi;
+  }
+  SE2Chain one;
+  one.links = {{1.0, 0.0, wn(10)}};
+  EXPECT_TRUE(kinerr::boundary_expansion(kinerr::canonical_chain(one), 10).empty());
 }
 
 TEST(BoundaryExpansion, RemovesTheSlowTailOfTheSpectrum) {
-  // Beyond the p range the density's boundary jump (K = 3) or kink (K = 5) dominates the row;
-  // with the closed-form term subtracted the tail is a small fraction of it.
-  for (const SE2Chain& chain : {kinerr::paper_chain(0.1, 3), five_link_arm()}) {
+  // Beyond the p range the density's boundary singularity (inverse square root for K = 2, jump
+  // for 3, square root for 4, kink for 5) dominates the row; with the closed-form term
+  // subtracted the tail is a small fraction of it.
+  SE2Chain two, four;
+  two.links = {{0.7, 20 * deg, wn(25)}, {0.4, 10 * deg, wn(15)}};
+  for (int i = 0; i < 4; ++i) four.links.push_back({0.6, 15 * deg, wn(15)});
+  for (const SE2Chain& chain : {kinerr::paper_chain(0.1, 3), five_link_arm(), two, four}) {
     const kinerr::CanonicalChain c = kinerr::canonical_chain(chain);
     const kinerr::SingularExpansion e = kinerr::boundary_expansion(c, 16);
     ASSERT_FALSE(e.empty());
@@ -229,7 +254,7 @@ TEST(BoundaryExpansion, RemovesTheSlowTailOfTheSpectrum) {
     const kinerr::SE2SpectrumPlan plan(16, q);
     const Eigen::MatrixXcd row = plan.position_row(kinerr::factorize(chain));
     const Eigen::MatrixXcd rest = row - e.transform_row(q);
-    constexpr double kReduction = 30.0;  // measured: about 200 (K = 3) and 100 (K = 5)
+    constexpr double kReduction = 30.0;  // measured: about 200 (K = 3), 100 (K = 5), see below
     EXPECT_GT(row.cwiseAbs().maxCoeff(), kReduction * rest.cwiseAbs().maxCoeff());
   }
 }

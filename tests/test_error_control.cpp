@@ -41,6 +41,12 @@ SE2Chain general_arm() {
   return chain;
 }
 
+SE2Chain four_link_arm() {
+  SE2Chain chain;
+  for (int i = 0; i < 4; ++i) chain.links.push_back({0.6, 15 * deg, wn(15)});
+  return chain;
+}
+
 SE2Chain five_link_arm() {
   SE2Chain chain;
   for (int i = 0; i < 5; ++i) chain.links.push_back({0.5, 20 * deg, wn(20)});
@@ -61,11 +67,15 @@ TEST(ErrorControl, EstimateHoldsAndIsWithinTenTimesTheTrueError) {
   length_error.links[1].length_error = std::make_shared<kinerr::NormalLengthError>(0.02);
   SE2Chain hard_two;  // stretched nominal pose: inverse-square-root boundary, slow convergence
   hard_two.links = {{0.7, 20 * deg, wn(25)}, {0.4, 10 * deg, wn(15)}};
+  SE2Chain folded_two = hard_two;  // nearly folded: the inner circle r = 0.3 (not subtracted)
+  folded_two.links[1].nominal_angle = 170 * deg;
   const std::vector<ControlCase> cases = {
       {"paper sigma2 0.1", kinerr::paper_chain(0.1, 3), 1e-3, true},
       {"paper sigma2 0.3", kinerr::paper_chain(0.3, 3), 1e-5, true},
       {"general 3R", general_arm(), 1e-4, true},
       {"2R, stretched", hard_two, 1e-2, true, 1500.0},
+      {"2R, folded", folded_two, 1e-2, true, 4000.0},
+      {"4R", four_link_arm(), 1e-2, false},
       {"5R", five_link_arm(), 1e-4, false},
       {"link length error", length_error, 1e-3, false},
   };

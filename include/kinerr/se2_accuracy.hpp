@@ -88,9 +88,10 @@ RadialQuadrature hybrid_quadrature(double p_max, double support_radius, double m
 /// One singular function with a closed-form transform, in the canonical frame: its harmonic n
 /// contributes c_n g_|n|(r) e^{-i n phi} / (2 pi) to the density (c_{-n} = conj(c_n)), and
 /// i^n s_n c_n T_|n|(p) to the spectrum row (s_n = (-1)^n for n >= 0, 1 for n < 0).
-///  - sonine(R, mu):  g_m(r) = (r/R)^m (1 - r^2/R^2)^mu for r < R, 0 beyond; a jump at R for
-///    mu = 0, a kink for mu = 1. T_m(p) = 2^mu Gamma(mu + 1) R^2 J_{m+mu+1}(pR) / (pR)^{mu+1}
-///    (Sonine's first finite integral).
+///  - sonine(R, mu), mu an integer or half-integer > -1: g_m(r) = (r/R)^m (1 - r^2/R^2)^mu for
+///    r < R, 0 beyond; an inverse square root at R for mu = -1/2, a jump for mu = 0, a square root
+///    for 1/2, a kink for 1. T_m(p) = 2^mu Gamma(mu + 1) R^2 J_{m+mu+1}(pR) / (pR)^{mu+1}
+///    (Sonine's first finite integral); half-integer orders from spherical Bessel functions.
 ///  - logarithmic(rho): g_m(r) = int_0^inf J_m(pr) J_m(p rho) dp = Q_{m-1/2}(z) / (pi sqrt(r rho)),
 ///    z = (r^2 + rho^2) / (2 r rho), which is -log|r - rho| / (pi rho) + smooth near rho (Q the
 ///    toroidal Legendre function, from complete elliptic integrals and its degree recurrence).
@@ -99,7 +100,7 @@ struct SingularTerm {
   enum class Kind { sonine, logarithmic };
   Kind kind = Kind::sonine;
   double radius = 0.0;
-  double exponent = 0.0;                           ///< mu (sonine only; an integer here)
+  double exponent = 0.0;  ///< mu (sonine only): an integer or a half-integer > -1
   std::vector<std::complex<double>> coefficients;  ///< c_n, n = 0..M
   std::string
       origin;  ///< "workspace boundary (closed form)", "... (fitted)", "fold circle (fitted)"
@@ -129,9 +130,9 @@ struct SingularExpansion {
 /// The leading workspace-boundary term of a canonical chain for band limit M (see the header
 /// comment): sonine(R, mu) with mu = (K - 3)/2 and
 ///   c_n = prod_{j>=2} f_j(-nu_j) (m/2) V_m (R/2)^mu / (R sqrt(det H)) c_n^(1) e^{i n nu_1},
-/// m = K - 1, V_m the volume of the unit m-ball, det H = prod l_j / (R 2^m). Returned for an odd
-/// number K >= 3 of random joints that move the end point, all with nonzero lengths; otherwise
-/// the expansion is empty and note says why.
+/// m = K - 1, V_m the volume of the unit m-ball, det H = prod l_j / (R 2^m). Returned for K >= 2
+/// random joints that move the end point, all with nonzero lengths (mu = -1/2 for K = 2: the 2R
+/// boundary's inverse square root); otherwise the expansion is empty and note says why.
 SingularExpansion boundary_expansion(const CanonicalChain& chain, int band_limit);
 
 /// Radii (canonical frame, strictly between 0 and the reach) where the position density of a
