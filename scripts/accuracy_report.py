@@ -297,7 +297,7 @@ def main():
       "workspace-boundary term (the density's jump at r = 3) and the fitted boundary kink and fold-circle "
       "logarithm (r = 1) subtracted from the spectrum and added back exactly; the density set to zero "
       "outside the reachable disk; a hybrid Gauss/trapezoid p-rule; and an adaptive Chebyshev radial "
-      "synthesis instead of a uniform table (docs/conventions.md, \"Accuracy\").")
+      "synthesis instead of a uniform table (docs/conventions.md §16).")
     w("")
     w("## Resolution sweep")
     w("")
