@@ -8,6 +8,7 @@ add_library(kinerr
   joint_error_families.cpp
   parallel.cpp
   plot.cpp
+  quadrature.cpp
   run.cpp
   se2_chain.cpp
   se2_accuracy.cpp

@@ -9,52 +9,18 @@
 #include <Eigen/QR>
 
 #include "kinerr/bessel.hpp"
+#include "i_power.hpp"
 #include "kinerr/errors.hpp"
+#include "kinerr/quadrature.hpp"
 
 namespace kinerr {
 
 namespace {
 
+using detail::i_power;
+
 using cd = std::complex<double>;
 constexpr double pi = std::numbers::pi;
-
-cd i_power(int k) {
-  switch (((k % 4) + 4) % 4) {
-    case 0:
-      return {1.0, 0.0};
-    case 1:
-      return {0.0, 1.0};
-    case 2:
-      return {-1.0, 0.0};
-    default:
-      return {0.0, -1.0};
-  }
-}
-
-/// Gauss-Legendre nodes and weights on [-1, 1] (Newton on P_n from Tricomi's initial guesses).
-void gauss_legendre(int n, std::vector<double>& x, std::vector<double>& w) {
-  x.assign(static_cast<std::size_t>(n), 0.0);
-  w.assign(static_cast<std::size_t>(n), 0.0);
-  for (int i = 0; i < (n + 1) / 2; ++i) {
-    double t = std::cos(pi * (i + 0.75) / (n + 0.5)), derivative = 0.0;
-    for (int iteration = 0; iteration < 100; ++iteration) {
-      double p0 = 1.0, p1 = t;
-      for (int k = 2; k <= n; ++k) {
-        const double p2 = ((2.0 * k - 1.0) * t * p1 - (k - 1.0) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      derivative = n * (t * p1 - p0) / (t * t - 1.0);
-      const double step = p1 / derivative;
-      t -= step;
-      if (std::abs(step) < 1e-16) break;
-    }
-    const auto lo = static_cast<std::size_t>(i), hi = static_cast<std::size_t>(n - 1 - i);
-    x[lo] = -t;
-    x[hi] = t;
-    w[lo] = w[hi] = 2.0 / ((1.0 - t * t) * derivative * derivative);
-  }
-}
 
 // Gauss-Legendre order of the panels near p = 0 and the largest phase kappa = omega h (h the
 // panel half-width) for which 16 nodes integrate e^{i omega p} to ~1e-13.
@@ -194,7 +160,7 @@ RadialQuadrature hybrid_quadrature(double p_max, double support_radius, double m
   RadialQuadrature q;
   q.rule = "hybrid";
   std::vector<double> gx, gw;
-  gauss_legendre(kPanelOrder, gx, gw);
+  gauss_legendre_rule(kPanelOrder, gx, gw);
   auto add_gauss = [&](double lo, double hi, auto&& weight_of) {
     const int panels =
         std::max(1, static_cast<int>(std::ceil((hi - lo) * omega / (2.0 * kPanelPhase))));
@@ -1001,7 +967,7 @@ double SE2AccuratePosition::l1_distance(const SE2AccuratePosition& other) const 
   breaks.erase(std::unique(breaks.begin(), breaks.end()), breaks.end());
   while (!breaks.empty() && breaks.back() > r_end) breaks.pop_back();
   std::vector<double> gx, gw;
-  gauss_legendre(24, gx, gw);
+  gauss_legendre_rule(24, gx, gw);
   const int angles = std::max(64, 8 * (band + 1));
   std::vector<cd> ca(static_cast<std::size_t>(a.options.band_limit) + 1),
       cb(static_cast<std::size_t>(b.options.band_limit) + 1);
@@ -1040,7 +1006,7 @@ double SE2AccuratePosition::l1_distance_to(const std::function<double(double, do
   breaks.erase(std::unique(breaks.begin(), breaks.end()), breaks.end());
   while (!breaks.empty() && breaks.back() > end) breaks.pop_back();
   std::vector<double> gx, gw;
-  gauss_legendre(radial_nodes, gx, gw);
+  gauss_legendre_rule(radial_nodes, gx, gw);
   const int count = angles > 0 ? angles : std::max(48, 4 * (a.options.band_limit + 1));
   std::vector<cd> b(static_cast<std::size_t>(a.options.band_limit) + 1);
   const SE2 to_world = a.to_local.inverse();

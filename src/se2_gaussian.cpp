@@ -12,6 +12,7 @@
 #include <Eigen/LU>
 
 #include "kinerr/errors.hpp"
+#include "kinerr/quadrature.hpp"
 #include "kinerr/parallel.hpp"
 #include "parallel_for.hpp"
 
@@ -33,37 +34,11 @@ Eigen::Matrix2d rotation(double a) {
   return r;
 }
 
-/// Gauss-Legendre nodes and weights on [-1, 1] by Newton's method on P_order.
-void gauss_legendre(int order, std::vector<double>& x, std::vector<double>& w) {
-  x.assign(static_cast<std::size_t>(order), 0.0);
-  w.assign(static_cast<std::size_t>(order), 0.0);
-  for (int i = 0; i < (order + 1) / 2; ++i) {
-    double t = std::cos(pi * (i + 0.75) / (order + 0.5));
-    double derivative = 1.0;
-    for (int iteration = 0; iteration < 100; ++iteration) {
-      double p0 = 1.0, p1 = t;
-      for (int k = 2; k <= order; ++k) {
-        const double p2 = ((2.0 * k - 1.0) * t * p1 - (k - 1.0) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      derivative = order * (t * p1 - p0) / (t * t - 1.0);
-      const double step = p1 / derivative;
-      t -= step;
-      if (std::abs(step) < 1e-16) break;
-    }
-    const auto lo = static_cast<std::size_t>(i), hi = static_cast<std::size_t>(order - 1 - i);
-    x[lo] = -t;
-    x[hi] = t;
-    w[lo] = w[hi] = 2.0 / ((1.0 - t * t) * derivative * derivative);
-  }
-}
-
 /// Composite Gauss-Legendre rule on [a, b] with `panels` panels of `order` nodes.
 void composite_rule(double a, double b, std::size_t panels, int order, std::vector<double>& nodes,
                     std::vector<double>& weights) {
   std::vector<double> x, w;
-  gauss_legendre(order, x, w);
+  gauss_legendre_rule(order, x, w);
   nodes.clear();
   weights.clear();
   const double width = (b - a) / static_cast<double>(panels);

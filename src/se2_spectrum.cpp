@@ -7,7 +7,9 @@
 #include <numbers>
 #include <unordered_map>
 
+#include "i_power.hpp"
 #include "kinerr/errors.hpp"
+#include "kinerr/quadrature.hpp"
 #include "kinerr/parallel.hpp"
 #include "parallel_for.hpp"
 
@@ -15,50 +17,14 @@ namespace kinerr {
 
 namespace {
 
+using detail::i_power;
+
 using cd = std::complex<double>;
 
 void require_band_limit(int band_limit) {
   if (band_limit < 0 || band_limit > kMaxBandLimit)
     throw InvalidInput("band_limit", "must lie in [0, " + std::to_string(kMaxBandLimit) + "], got " +
                                          std::to_string(band_limit));
-}
-
-/// i^k for any integer k.
-cd i_power(int k) {
-  switch (((k % 4) + 4) % 4) {
-    case 0: return {1.0, 0.0};
-    case 1: return {0.0, 1.0};
-    case 2: return {-1.0, 0.0};
-    default: return {0.0, -1.0};
-  }
-}
-
-/// Gauss-Legendre nodes and weights on [-1, 1] by Newton's method on P_order (our own, with the
-/// Tricomi initial guesses); accurate to a few ulps for the orders kinerr uses (<= 200).
-void gauss_legendre_unit(int order, std::vector<double>& x, std::vector<double>& w) {
-  x.assign(static_cast<std::size_t>(order), 0.0);
-  w.assign(static_cast<std::size_t>(order), 0.0);
-  const double n = order;
-  for (int i = 0; i < (order + 1) / 2; ++i) {
-    double t = std::cos(std::numbers::pi * (i + 0.75) / (n + 0.5));
-    double derivative = 0.0;
-    for (int iteration = 0; iteration < 100; ++iteration) {
-      double p0 = 1.0, p1 = t;
-      for (int k = 2; k <= order; ++k) {
-        const double p2 = ((2.0 * k - 1.0) * t * p1 - (k - 1.0) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      derivative = n * (t * p1 - p0) / (t * t - 1.0);
-      const double delta = p1 / derivative;
-      t -= delta;
-      if (std::abs(delta) < 1e-16) break;
-    }
-    const auto lo = static_cast<std::size_t>(i), hi = static_cast<std::size_t>(order - 1 - i);
-    x[lo] = -t;
-    x[hi] = t;
-    w[lo] = w[hi] = 2.0 / ((1.0 - t * t) * derivative * derivative);
-  }
 }
 
 }  // namespace
@@ -116,7 +82,7 @@ RadialQuadrature RadialQuadrature::gauss_legendre(double pmax, int panels, int o
   q.rule = "gauss_legendre";
   q.parameters = {{"rule", q.rule}, {"p_max", pmax}, {"panels", panels}, {"order", order}};
   std::vector<double> x, w;
-  gauss_legendre_unit(order, x, w);
+  gauss_legendre_rule(order, x, w);
   const double width = pmax / panels;
   for (int panel = 0; panel < panels; ++panel) {
     const double mid = (panel + 0.5) * width;

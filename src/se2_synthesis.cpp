@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "i_power.hpp"
 #include "kinerr/errors.hpp"
 #include "parallel_for.hpp"
 
@@ -10,18 +11,10 @@ namespace kinerr {
 
 namespace {
 
+using detail::i_power;
+
 using cd = std::complex<double>;
 constexpr double pi = std::numbers::pi;
-
-/// i^k for any integer k.
-cd i_power(int k) {
-  switch (((k % 4) + 4) % 4) {
-    case 0: return {1.0, 0.0};
-    case 1: return {0.0, 1.0};
-    case 2: return {-1.0, 0.0};
-    default: return {0.0, -1.0};
-  }
-}
 
 double parity(int order) { return (order % 2 == 0) ? 1.0 : -1.0; }
 

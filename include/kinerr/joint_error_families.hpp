@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "kinerr/joint_error.hpp"
+#include "kinerr/quadrature.hpp"
 
 namespace kinerr {
 
@@ -211,8 +212,5 @@ inline constexpr int kAngleQuadratureOrder = 32;
 /// plain weight. For omega = 0 these are `weights`.
 std::vector<std::complex<double>> oscillatory_weights(const AngleQuadrature& rule, double omega);
 inline constexpr std::size_t kMaxAngleQuadratureNodes = std::size_t{1} << 20;
-
-/// Gauss-Legendre nodes and weights on [-1, 1] (Newton on P_order; exact for our orders <= 256).
-void gauss_legendre_rule(int order, std::vector<double>& nodes, std::vector<double>& weights);
 
 }  // namespace kinerr
