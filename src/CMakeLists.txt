@@ -20,6 +20,7 @@ add_library(kinerr
   se2_sampling.cpp
   se2_spectrum.cpp
   se2_synthesis.cpp
+  simd_kernels.cpp
   se2_tool_frame.cpp
 )
 add_library(kinerr::kinerr ALIAS kinerr)

@@ -6,6 +6,7 @@
 #include "i_power.hpp"
 #include "kinerr/errors.hpp"
 #include "parallel_for.hpp"
+#include "simd_kernels.hpp"
 
 namespace kinerr {
 
@@ -50,22 +51,34 @@ SE2PolarSynthesis::SE2PolarSynthesis(const SE2SpectrumPlan& plan, const GridDens
   phi_axis.validate();
   if (r_axis.start < 0.0) throw InvalidInput("grid.r.start", "must be >= 0");
   template_.values.clear();
+  radius_count_ = r_axis.count;
 
-  std::vector<double> arguments(r_axis.count * node_count_);
-  for (std::size_t j = 0; j < r_axis.count; ++j)
-    for (std::size_t k = 0; k < node_count_; ++k)
-      arguments[j * node_count_ + k] = r_axis.value(j) * plan.node(k);
-  radial_ = BesselTable(band_limit_, arguments);
-  mu_ = plan.quadrature().weights;
+  const std::size_t orders = static_cast<std::size_t>(band_limit_) + 1;
+  if (node_count_ != 0 && radius_count_ > std::vector<double>().max_size() / orders / node_count_)
+    throw ResourceLimit("polar synthesis: (M + 1) x radii x nodes is too large");
+  weighted_bessel_.resize(orders * radius_count_ * node_count_);
+  const std::vector<double>& mu = plan.quadrature().weights;
+  // One radius at a time: its Bessel table (argument-major) is scattered into the order-major
+  // layout while it is still in cache.
+  detail::parallel_for(radius_count_, threads_, [&](std::size_t j) {
+    std::vector<double> arguments(node_count_);
+    for (std::size_t k = 0; k < node_count_; ++k) arguments[k] = r_axis.value(j) * plan.node(k);
+    const BesselTable bessel(band_limit_, arguments);
+    for (std::size_t n = 0; n < orders; ++n) {
+      double* row = weighted_bessel_.data() + (n * radius_count_ + j) * node_count_;
+      for (std::size_t k = 0; k < node_count_; ++k) row[k] = mu[k] * bessel.at(k, static_cast<int>(n));
+    }
+  });
 
-  const auto phi_count = static_cast<Eigen::Index>(phi_axis.count);
-  angular_.resize(2 * band_limit_ + 1, phi_count);
-  for (Eigen::Index l = 0; l < phi_count; ++l) {
-    const double phi = phi_axis.value(static_cast<std::size_t>(l));
-    angular_(0, l) = 1.0 / (2 * pi);
+  const std::size_t phi_count = phi_axis.count;
+  const std::size_t terms = 2 * orders - 1;
+  angular_.assign(terms * phi_count, 0.0);
+  for (std::size_t l = 0; l < phi_count; ++l) {
+    const double phi = phi_axis.value(l);
+    angular_[l] = 1.0 / (2 * pi);
     for (int n = 1; n <= band_limit_; ++n) {
-      angular_(n, l) = 2.0 * std::cos(n * phi) / (2 * pi);
-      angular_(band_limit_ + n, l) = 2.0 * std::sin(n * phi) / (2 * pi);
+      angular_[static_cast<std::size_t>(n) * phi_count + l] = 2.0 * std::cos(n * phi) / (2 * pi);
+      angular_[static_cast<std::size_t>(band_limit_ + n) * phi_count + l] = 2.0 * std::sin(n * phi) / (2 * pi);
     }
   }
 }
@@ -74,42 +87,33 @@ GridDensity SE2PolarSynthesis::execute(const Eigen::MatrixXcd& position_row) con
   if (position_row.rows() != static_cast<Eigen::Index>(node_count_) ||
       position_row.cols() != 2 * band_limit_ + 1)
     throw InvalidInput("position_row", "shape does not match the synthesis plan");
-  const auto r_count = static_cast<Eigen::Index>(template_.axes[0].count);
-  const std::size_t width = static_cast<std::size_t>(band_limit_) + 1;
-  // w(k, n) = mu_k f^_0n(p_k) for n = 0..M, split into real and imaginary parts.
-  std::vector<double> w_re(node_count_ * width), w_im(node_count_ * width);
-  for (std::size_t k = 0; k < node_count_; ++k)
-    for (std::size_t n = 0; n < width; ++n) {
-      const cd v = mu_[k] * position_row(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(n) + band_limit_);
-      w_re[k * width + n] = v.real();
-      w_im[k * width + n] = v.imag();
+  const std::size_t orders = static_cast<std::size_t>(band_limit_) + 1;
+  const std::size_t terms = 2 * orders - 1;
+  const std::size_t phi_count = template_.axes[1].count;
+  // f^_0n(p_k) for n = 0..M, order-major, split into real and imaginary parts.
+  std::vector<double> row_re(orders * node_count_), row_im(orders * node_count_);
+  for (std::size_t n = 0; n < orders; ++n)
+    for (std::size_t k = 0; k < node_count_; ++k) {
+      const cd v = position_row(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(n) + band_limit_);
+      row_re[n * node_count_ + k] = v.real();
+      row_im[n * node_count_ + k] = v.imag();
     }
-  // a_n(r_j) = i^(-n) (-1)^n sum_k w(k, n) J_n(p_k r_j)   (J_{-n} = (-1)^n J_n), laid out as the
-  // real coefficient matrix [Re a_0, Re a_1..a_M, Im a_1..a_M] per radius.
   GridDensity out = template_;
   out.values.resize(out.size());
-  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> values(
-      out.values.data(), r_count, angular_.cols());
-  detail::parallel_for(static_cast<std::size_t>(r_count), threads_, [&](std::size_t jj) {
-    const auto j = static_cast<Eigen::Index>(jj);
-    std::vector<double> acc_re(width, 0.0), acc_im(width, 0.0);
-    const double* bessel = radial_.data() + jj * node_count_ * width;
-    for (std::size_t k = 0; k < node_count_; ++k) {
-      const double* b = bessel + k * width;
-      const double* wr = w_re.data() + k * width;
-      const double* wi = w_im.data() + k * width;
-      for (std::size_t n = 0; n < width; ++n) {
-        acc_re[n] += b[n] * wr[n];
-        acc_im[n] += b[n] * wi[n];
-      }
+  std::vector<double> coefficients(radius_count_ * terms);
+  // a_n(r_j) = i^(-n) (-1)^n sum_k mu_k f^_0n(p_k) J_n(p_k r_j)   (J_{-n} = (-1)^n J_n), then
+  // p(r_j, .) = [Re a_0, Re a_1..a_M, Im a_1..a_M] times the angular rows.
+  detail::parallel_for(radius_count_, threads_, [&](std::size_t j) {
+    double* c = coefficients.data() + j * terms;
+    for (std::size_t n = 0; n < orders; ++n) {
+      double re = 0.0, im = 0.0;
+      detail::dot2(weighted_bessel_.data() + (n * radius_count_ + j) * node_count_,
+                   row_re.data() + n * node_count_, row_im.data() + n * node_count_, node_count_, re, im);
+      const cd a = i_power(-static_cast<int>(n)) * parity(static_cast<int>(n)) * cd(re, im);
+      c[n] = a.real();
+      if (n > 0) c[static_cast<std::size_t>(band_limit_) + n] = a.imag();
     }
-    Eigen::RowVectorXd coefficients(2 * band_limit_ + 1);
-    for (int n = 0; n <= band_limit_; ++n) {
-      const cd a = i_power(-n) * parity(n) * cd(acc_re[static_cast<std::size_t>(n)], acc_im[static_cast<std::size_t>(n)]);
-      coefficients(n) = a.real();
-      if (n > 0) coefficients(band_limit_ + n) = a.imag();
-    }
-    values.row(j).noalias() = coefficients * angular_;
+    detail::combine_rows(c, terms, angular_.data(), phi_count, phi_count, out.values.data() + j * phi_count);
   });
   out.method = "fourier";
   out.sampling = "point values";

@@ -22,12 +22,14 @@
 namespace kinerr {
 
 /// Plan for the position marginal on a polar grid (r_j, phi_l): the table mu_k J_n(p_k r_j) and
-/// the angular synthesis matrix are built once; execute() is one weighted reduction over the
-/// nodes per radius and one dense matrix product. Radii are spread over plan.threads() threads
-/// (each radius by one thread: the values do not depend on the count).
+/// the angular synthesis matrix are built once; execute() is, per radius, M + 1 weighted sums over
+/// the nodes and one combination of the angular rows. The table is node-major per order and
+/// radius ([n][j][k]) so that every sum streams one contiguous row. Radii are spread over
+/// plan.threads() threads (each radius by one thread: the values do not depend on the count).
 class SE2PolarSynthesis {
  public:
-  /// @throws InvalidInput if the template is not a polar_rphi grid or has r < 0.
+  /// @throws InvalidInput if the template is not a polar_rphi grid or has r < 0;
+  /// ResourceLimit if the table (M + 1) x radii x nodes cannot be addressed.
   SE2PolarSynthesis(const SE2SpectrumPlan& plan, const GridDensity& polar_grid);
   /// p(r_j, phi_l) from the position row (SE2SpectrumPlan::position_row).
   /// @throws InvalidInput if the row does not match the plan's shape.
@@ -37,10 +39,11 @@ class SE2PolarSynthesis {
   GridDensity template_;
   int band_limit_;
   std::size_t node_count_;
+  std::size_t radius_count_;
   int threads_ = 1;
-  BesselTable radial_;     // J_n(p_k r_j) at argument index j * nodes + k, n = 0..M
-  std::vector<double> mu_; // quadrature weights
-  Eigen::MatrixXd angular_;              // (2M+1) x phi_count: [1; 2 cos n phi; 2 sin n phi]/2pi
+  std::vector<double> weighted_bessel_;  // mu_k J_n(p_k r_j) at ((n * radii) + j) * nodes + k
+  // (2M+1) x phi_count, row-major: rows [1; 2 cos n phi; 2 sin n phi]/2pi.
+  std::vector<double> angular_;
 };
 
 /// Complex radial functions a_c(r) = sum_k mu_k C(k, c) J_{o_c}(p_k r), one per column c of a

@@ -1,0 +1,22 @@
+#pragma once
+// Internal: the few inner loops that dominate the grid syntheses, written once with explicit
+// 4-wide vectors and compiled for several instruction sets (AVX-512, AVX2+FMA, baseline x86-64)
+// with the best one picked when the library is loaded. The library itself is built for the
+// baseline so that it runs on any x86-64; these loops are where the wider units pay.
+//
+// The summation order inside each kernel is fixed (four vector lanes, then lane order), so a
+// kernel's result depends only on its inputs and the instruction set chosen at load time, never
+// on the thread count. FMA and non-FMA variants may differ in the last bits.
+#include <cstddef>
+
+namespace kinerr::detail {
+
+/// (sum_k row[k] a[k], sum_k row[k] b[k]) for k < count: two dot products sharing one row.
+void dot2(const double* row, const double* a, const double* b, std::size_t count, double& out_a,
+          double& out_b);
+
+/// out[l] = sum_c coefficients[c] basis[c * stride + l] for l < count, c < terms.
+void combine_rows(const double* coefficients, std::size_t terms, const double* basis,
+                  std::size_t stride, std::size_t count, double* out);
+
+}  // namespace kinerr::detail
