@@ -12,6 +12,7 @@
 #include "kinerr/se2_gaussian.hpp"
 #include "kinerr/se2_link_error.hpp"
 #include "kinerr/se2_spectrum.hpp"
+#include "simd_kernels.hpp"
 
 namespace kinerr {
 
@@ -50,68 +51,6 @@ class BandTable {
   mutable std::shared_ptr<const std::vector<cd>> values_;
   mutable int band_ = -1;
 };
-
-/// Two doubles (GCC/Clang vector extension; unaligned loads and stores).
-using Pair = double __attribute__((vector_size(16), aligned(8)));
-
-/// sum_re/im(i, c_out) = sum over live c with |c - c_out| <= width of re/im(i, c) J_{c - c_out}(i)
-/// for c_out = first..last (column-major, `nodes` rows; J column j + 2 band at bessel +
-/// (j + 2 band) stride). Four output columns and two nodes at a time, so that the partial sums
-/// stay in registers; each sum still runs over c in increasing order, as a plain loop would.
-void banded_toeplitz(const double* re, const double* im, const std::vector<char>& live, int lo, int hi,
-                     int width, const double* bessel, std::size_t stride, int band, std::size_t nodes,
-                     int first, int last, double* out_re, double* out_im) {
-  constexpr int kOutputs = 4;
-  // J column of order j at jcol[j + offset], a column of zeros outside the band.
-  const std::vector<double> zeros(nodes, 0.0);
-  const int offset = width + kOutputs;
-  std::vector<const double*> jcol(static_cast<std::size_t>(2 * offset + 1), zeros.data());
-  for (int j = -width; j <= width; ++j)
-    jcol[static_cast<std::size_t>(j + offset)] = bessel + static_cast<std::size_t>(j + 2 * band) * stride;
-  auto column = [&](int c, int c_out) { return jcol[static_cast<std::size_t>(c - c_out + offset)]; };
-  std::vector<int> active;
-  for (int c = lo; c <= hi; ++c)
-    if (live[static_cast<std::size_t>(c)]) active.push_back(c);
-  for (int c0 = first; c0 <= last; c0 += kOutputs) {
-    const int outputs = std::min(kOutputs, last - c0 + 1);
-    const int m_lo = c0 - width, m_hi = c0 + outputs - 1 + width;
-    const auto begin = std::lower_bound(active.begin(), active.end(), m_lo);
-    const auto end = std::upper_bound(active.begin(), active.end(), m_hi);
-    std::size_t k = 0;
-    if (outputs == kOutputs) {
-      for (; k + 2 <= nodes; k += 2) {
-        Pair ar[kOutputs] = {}, ai[kOutputs] = {};
-        for (auto it = begin; it != end; ++it) {
-          const int c = *it;
-          const Pair vr = *reinterpret_cast<const Pair*>(re + static_cast<std::size_t>(c) * nodes + k);
-          const Pair vi = *reinterpret_cast<const Pair*>(im + static_cast<std::size_t>(c) * nodes + k);
-          const double* const* j = jcol.data() + (c - c0 + offset);  // j[-q]: order c - c0 - q
-          for (int q = 0; q < kOutputs; ++q) {
-            const Pair jq = *reinterpret_cast<const Pair*>(j[-q] + k);
-            ar[q] += vr * jq;
-            ai[q] += vi * jq;
-          }
-        }
-        for (int q = 0; q < kOutputs; ++q) {
-          *reinterpret_cast<Pair*>(out_re + static_cast<std::size_t>(c0 + q) * nodes + k) = ar[q];
-          *reinterpret_cast<Pair*>(out_im + static_cast<std::size_t>(c0 + q) * nodes + k) = ai[q];
-        }
-      }
-    }
-    for (; k < nodes; ++k)  // the last odd node, or fewer than four outputs left
-      for (int q = 0; q < outputs; ++q) {
-        double ar = 0.0, ai = 0.0;
-        for (auto it = begin; it != end; ++it) {
-          const int c = *it;
-          const double j = column(c, c0 + q)[k];
-          ar += re[static_cast<std::size_t>(c) * nodes + k] * j;
-          ai += im[static_cast<std::size_t>(c) * nodes + k] * j;
-        }
-        out_re[static_cast<std::size_t>(c0 + q) * nodes + k] = ar;
-        out_im[static_cast<std::size_t>(c0 + q) * nodes + k] = ai;
-      }
-  }
-}
 
 /// R(theta0 + e), e ~ model. F(p) = diag(exp(i n theta0) c_n), independent of p.
 class JointRotation final : public SE2Factor {
@@ -243,7 +182,10 @@ class FixedTransform final : public SE2Factor {
     const double turn = phi_ + 0.5 * std::numbers::pi;
     const auto betas = beta_.get(band, [&](int m) { return std::polar(1.0, m * (h_.theta() - turn)); });
     const auto scales = scale_.get(band, [&](int n) { return std::polar(1.0, n * turn); });
-    std::vector<double> re(static_cast<std::size_t>(d) * nodes), im(re.size());
+    // Left uninitialised: only live columns of re/im are read, and every output column of
+    // sum_re/sum_im from `first` to `out_hi` is written before it is read.
+    using Scratch = std::vector<double, detail::DefaultInitAllocator<double>>;
+    Scratch re(static_cast<std::size_t>(d) * nodes), im(re.size());
     for (int c = lo; c <= hi; ++c) {
       if (!live[static_cast<std::size_t>(c)]) continue;
       const cd beta = (*betas)[static_cast<std::size_t>(c)];
@@ -267,8 +209,8 @@ class FixedTransform final : public SE2Factor {
     rows.leftCols(out_lo).setZero();
     rows.rightCols(d - 1 - out_hi).setZero();
     const int first = symmetric ? std::max(out_lo, band) : out_lo;
-    std::vector<double> sum_re(re.size()), sum_im(re.size());
-    banded_toeplitz(re.data(), im.data(), live, lo, hi, width, bessel_block, stride, band, nodes, first,
+    Scratch sum_re(re.size()), sum_im(re.size());
+    detail::banded_toeplitz(re.data(), im.data(), live, lo, hi, width, bessel_block, stride, band, nodes, first,
                     out_hi, sum_re.data(), sum_im.data());
     for (int c_out = first; c_out <= out_hi; ++c_out) {
       const cd scale = (*scales)[static_cast<std::size_t>(c_out)];

@@ -1,11 +1,14 @@
 #include "simd_kernels.hpp"
 
+#include <algorithm>
 #include <cstring>
 
 // Function multi-versioning needs GNU ifuncs (x86-64 Linux with glibc); elsewhere one baseline
 // version is built.
-#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && !defined(KINERR_NO_MULTIVERSIONING)
-#define KINERR_MULTIVERSION __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && \
+    !defined(KINERR_NO_MULTIVERSIONING)
+#define KINERR_MULTIVERSION \
+  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
 #define KINERR_MULTIVERSION
 #endif
@@ -76,13 +79,73 @@ void combine_rows(const double* coefficients, std::size_t terms, const double* b
   }
   for (; l + 4 <= count; l += 4) {
     v4d o{};
-    for (std::size_t c = 0; c < terms; ++c) o += (v4d{} + coefficients[c]) * load(basis + c * stride + l);
+    for (std::size_t c = 0; c < terms; ++c)
+      o += (v4d{} + coefficients[c]) * load(basis + c * stride + l);
     store(out + l, o);
   }
   for (; l < count; ++l) {
     double o = 0.0;
     for (std::size_t c = 0; c < terms; ++c) o += coefficients[c] * basis[c * stride + l];
     out[l] = o;
+  }
+}
+
+KINERR_MULTIVERSION
+void banded_toeplitz(const double* re, const double* im, const std::vector<char>& live, int lo,
+                     int hi, int width, const double* bessel, std::size_t stride, int band,
+                     std::size_t nodes, int first, int last, double* out_re, double* out_im) {
+  constexpr int kOutputs = 4;
+  // J column of order j at jcol[j + offset], a column of zeros outside the band.
+  const std::vector<double> zeros(nodes, 0.0);
+  const int offset = width + kOutputs;
+  std::vector<const double*> jcol(static_cast<std::size_t>(2 * offset + 1), zeros.data());
+  for (int j = -width; j <= width; ++j)
+    jcol[static_cast<std::size_t>(j + offset)] =
+        bessel + static_cast<std::size_t>(j + 2 * band) * stride;
+  auto column = [&](int c, int c_out) {
+    return jcol[static_cast<std::size_t>(c - c_out + offset)];
+  };
+  std::vector<int> active;
+  for (int c = lo; c <= hi; ++c)
+    if (live[static_cast<std::size_t>(c)]) active.push_back(c);
+  for (int c0 = first; c0 <= last; c0 += kOutputs) {
+    const int outputs = std::min(kOutputs, last - c0 + 1);
+    const int m_lo = c0 - width, m_hi = c0 + outputs - 1 + width;
+    const auto begin = std::lower_bound(active.begin(), active.end(), m_lo);
+    const auto end = std::upper_bound(active.begin(), active.end(), m_hi);
+    std::size_t k = 0;
+    if (outputs == kOutputs) {
+      for (; k + 4 <= nodes; k += 4) {
+        v4d ar[kOutputs] = {}, ai[kOutputs] = {};
+        for (auto it = begin; it != end; ++it) {
+          const int c = *it;
+          const v4d vr = load(re + static_cast<std::size_t>(c) * nodes + k);
+          const v4d vi = load(im + static_cast<std::size_t>(c) * nodes + k);
+          const double* const* j = jcol.data() + (c - c0 + offset);  // j[-q]: order c - c0 - q
+          for (int q = 0; q < kOutputs; ++q) {
+            const v4d jq = load(j[-q] + k);
+            ar[q] += vr * jq;
+            ai[q] += vi * jq;
+          }
+        }
+        for (int q = 0; q < kOutputs; ++q) {
+          store(out_re + static_cast<std::size_t>(c0 + q) * nodes + k, ar[q]);
+          store(out_im + static_cast<std::size_t>(c0 + q) * nodes + k, ai[q]);
+        }
+      }
+    }
+    for (; k < nodes; ++k)  // the last nodes (fewer than four), or fewer than four outputs left
+      for (int q = 0; q < outputs; ++q) {
+        double ar = 0.0, ai = 0.0;
+        for (auto it = begin; it != end; ++it) {
+          const int c = *it;
+          const double j = column(c, c0 + q)[k];
+          ar += re[static_cast<std::size_t>(c) * nodes + k] * j;
+          ai += im[static_cast<std::size_t>(c) * nodes + k] * j;
+        }
+        out_re[static_cast<std::size_t>(c0 + q) * nodes + k] = ar;
+        out_im[static_cast<std::size_t>(c0 + q) * nodes + k] = ai;
+      }
   }
 }
 

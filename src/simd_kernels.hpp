@@ -8,6 +8,7 @@
 // kernel's result depends only on its inputs and the instruction set chosen at load time, never
 // on the thread count. FMA and non-FMA variants may differ in the last bits.
 #include <cstddef>
+#include <vector>
 
 namespace kinerr::detail {
 
@@ -18,5 +19,13 @@ void dot2(const double* row, const double* a, const double* b, std::size_t count
 /// out[l] = sum_c coefficients[c] basis[c * stride + l] for l < count, c < terms.
 void combine_rows(const double* coefficients, std::size_t terms, const double* basis,
                   std::size_t stride, std::size_t count, double* out);
+
+/// sum_re/im(i, c_out) = sum over live c with |c - c_out| <= width of re/im(i, c) J_{c - c_out}(i)
+/// for c_out = first..last (column-major, `nodes` rows; J column j + 2 band at bessel +
+/// (j + 2 band) stride). Four output columns and four nodes at a time, so that the partial sums
+/// stay in registers; each sum still runs over c in increasing order, as a plain loop would.
+void banded_toeplitz(const double* re, const double* im, const std::vector<char>& live, int lo,
+                     int hi, int width, const double* bessel, std::size_t stride, int band,
+                     std::size_t nodes, int first, int last, double* out_re, double* out_im);
 
 }  // namespace kinerr::detail
