@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -16,6 +17,13 @@
 #include "kinerr/se2_exact.hpp"
 
 namespace {
+
+/// Messages quote user text (keys, cells, paths), which may hold line breaks: print one line.
+std::string one_line(std::string message) {
+  for (std::size_t i = 0; (i = message.find_first_of("\r\n", i)) != std::string::npos;)
+    message.replace(i, 1, message[i] == '\n' ? "\\n" : "\\r");
+  return message;
+}
 
 constexpr int kExitBadInput = 2;
 constexpr int kExitFailure = 1;
@@ -121,8 +129,27 @@ int run_paper(const std::filesystem::path& out_dir) {
   return 0;
 }
 
+/// --out must be a directory kinerr can write into. Checked (and created) before any computing,
+/// so that a long run does not fail at its end. @throws InvalidInput ("--out").
+void prepare_output_directory(const std::filesystem::path& out_dir) {
+  namespace fs = std::filesystem;
+  if (out_dir.empty()) throw kinerr::InvalidInput("--out", "the path is empty");
+  std::error_code ec;
+  if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec))
+    throw kinerr::InvalidInput("--out", "'" + out_dir.string() + "' exists and is not a directory");
+  fs::create_directories(out_dir, ec);
+  if (ec) throw kinerr::InvalidInput("--out", "cannot create the directory '" + out_dir.string() + "': " + ec.message());
+  const fs::path probe = out_dir / ".kinerr-write-test";
+  {
+    std::ofstream test(probe);
+    if (!test) throw kinerr::InvalidInput("--out", "cannot write into '" + out_dir.string() + "'");
+  }
+  fs::remove(probe, ec);
+}
+
 int run_config(const std::filesystem::path& config_path, const std::filesystem::path& out_dir) {
   const kinerr::RunConfig config = kinerr::load_run_config(config_path);
+  prepare_output_directory(out_dir);
   const kinerr::RunResult result = kinerr::execute_run(config);
   kinerr::write_run_outputs(result, out_dir);
   std::cout << kinerr::format_summary(result) << "outputs written to " << out_dir.string() << "\n";
@@ -147,23 +174,34 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : kExitBadInput;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    if (argc >= 2 && argv[1][0] != '-' && std::string(argv[1]) != "paper" && std::string(argv[1]) != "run") {
+      // CLI11 would only say that a subcommand is required.
+      std::cerr << "kinerr: " << one_line(std::string("unknown command '") + argv[1]) << "' (expected: paper, run)\n";
+      return kExitBadInput;
+    }
+    // One line, like every other bad input: CLI11's own report spans two.
+    std::cerr << "kinerr: " << one_line(e.what()) << " (kinerr --help lists the commands and options)\n";
+    return kExitBadInput;
   }
   try {
-    if (*paper) return run_paper(out_dir);
+    if (*paper) {
+      prepare_output_directory(out_dir);
+      return run_paper(out_dir);
+    }
     return run_config(config_path, out_dir);
   } catch (const kinerr::ConfigError& e) {
-    std::cerr << "kinerr: " << e.what() << "\n";
+    std::cerr << "kinerr: " << one_line(e.what()) << "\n";
     return kExitBadInput;
   } catch (const kinerr::InvalidInput& e) {
-    std::cerr << "kinerr: " << (config_path.empty() ? "" : config_path.string() + ": ") << e.what() << "\n";
+    const bool about_the_file = !config_path.empty() && e.field() != "--out";
+    std::cerr << "kinerr: " << one_line((about_the_file ? config_path.string() + ": " : "") + e.what()) << "\n";
     return kExitBadInput;
   } catch (const kinerr::ResourceLimit& e) {
-    std::cerr << "kinerr: " << e.what() << "\n";
+    std::cerr << "kinerr: " << one_line(e.what()) << "\n";
     return kExitBadInput;
   } catch (const std::exception& e) {
-    std::cerr << "kinerr: error: " << e.what() << "\n";
+    std::cerr << "kinerr: error: " << one_line(e.what()) << "\n";
     return kExitFailure;
   }
 }

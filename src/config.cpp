@@ -3,9 +3,12 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <initializer_list>
+#include <limits>
 #include <numbers>
 #include <set>
 #include <sstream>
@@ -13,11 +16,26 @@
 #include "kinerr/csv.hpp"
 #include "kinerr/errors.hpp"
 #include "kinerr/joint_error_families.hpp"
+#include "kinerr/se2_exact.hpp"
 #include "kinerr/se2_link_error.hpp"
 
 namespace kinerr {
 
 namespace {
+
+/// .nan, .inf, -.Inf, nan, infinity, ... in any case: YAML's and C's spellings of non-finite values.
+bool non_finite_spelling(std::string text) {
+  if (!text.empty() && (text[0] == '+' || text[0] == '-')) text.erase(0, 1);
+  if (!text.empty() && text[0] == '.') text.erase(0, 1);
+  std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return std::tolower(c); });
+  return text == "nan" || text == "inf" || text == "infinity";
+}
+
+bool is_integer_literal(const std::string& text) {
+  const std::size_t digits = !text.empty() && (text[0] == '+' || text[0] == '-') ? 1 : 0;
+  return text.size() > digits &&
+         std::all_of(text.begin() + static_cast<std::ptrdiff_t>(digits), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
 
 /// A YAML node together with its dotted path, so that every error names the field.
 class Field {
@@ -26,7 +44,7 @@ class Field {
       : node_(std::move(node)), path_(std::move(path)), source_(source) {}
 
   [[noreturn]] void fail(const std::string& problem) const {
-    std::string where = path_;
+    std::string where = path_.empty() ? std::string("(top level)") : path_;
     if (node_.IsDefined() && node_.Mark().line >= 0)
       where += " (line " + std::to_string(node_.Mark().line + 1) + ")";
     throw ConfigError(*source_, where, problem);
@@ -40,19 +58,26 @@ class Field {
             path_.empty() ? key : path_ + "." + key, source_};
   }
   Field required(const std::string& key) const {
+    if (present() && !node_.IsMap()) fail("must be a mapping (key: value), got " + kind());
     Field f = child(key);
-    if (!f.present()) {
-      Field here = *this;
-      here.fail("missing required key '" + key + "'");
-    }
+    if (!f.present()) Field(node_, f.path_, source_).fail("missing required key '" + key + "'");
     return f;
   }
+  /// What the node is, for messages: "a list", "a mapping", "'TEXT'".
+  std::string kind() const {
+    if (node_.IsSequence()) return "a list";
+    if (node_.IsMap()) return "a mapping";
+    if (node_.IsScalar()) return "'" + node_.Scalar() + "'";
+    return "nothing";
+  }
+  /// A quoted ('3', "3") or !!str scalar: YAML's string, never a number or a boolean.
+  bool quoted() const { return node_.Tag() == "!" || node_.Tag() == "tag:yaml.org,2002:str"; }
   /// Requires a mapping whose keys are all in `allowed`.
   void expect_map(std::initializer_list<const char*> allowed) const {
     expect_keys(std::vector<const char*>(allowed));
   }
   void expect_keys(const std::vector<const char*>& allowed) const {
-    if (!node_.IsMap()) fail("must be a mapping (key: value)");
+    if (!node_.IsMap()) fail("must be a mapping (key: value), got " + kind());
     std::set<std::string> ok(allowed.begin(), allowed.end());
     for (const auto& item : node_) {
       const auto key = item.first.as<std::string>();
@@ -66,7 +91,7 @@ class Field {
   }
   bool is_sequence() const { return node_.IsSequence(); }
   std::vector<Field> items() const {
-    if (!node_.IsSequence()) fail("must be a list");
+    if (!node_.IsSequence()) fail("must be a list, got " + kind());
     std::vector<Field> out;
     for (std::size_t i = 0; i < node_.size(); ++i)
       out.emplace_back(node_[i], path_ + "[" + std::to_string(i) + "]", source_);
@@ -74,13 +99,20 @@ class Field {
   }
 
   double number() const {
-    if (!node_.IsScalar()) fail("must be a number");
-    const auto text = node_.Scalar();
+    if (!node_.IsScalar()) fail("must be a number, got " + kind());
+    const auto& text = node_.Scalar();
+    if (quoted()) fail("must be a number, got the quoted string '" + text + "'");
+    if (non_finite_spelling(text)) fail("must be a finite number, got '" + text + "'");
     std::istringstream in(text);
     in.imbue(std::locale::classic());
     double value = 0.0;
-    if (text == ".nan" || text == ".NaN" || text == "nan" || text == "NaN") fail("must be a finite number, got NaN");
-    if (!(in >> value) || !(in >> std::ws).eof()) fail("must be a number, got '" + text + "'");
+    if (!(in >> value)) {
+      // num_get stores +-max on overflow (and fails): 1e999 is a number, but not a double.
+      if (std::abs(value) == std::numeric_limits<double>::max())
+        fail("must be a finite number, '" + text + "' overflows a double");
+      fail("must be a number, got '" + text + "'");
+    }
+    if (!(in >> std::ws).eof()) fail("must be a number, got '" + text + "'");
     if (!std::isfinite(value)) fail("must be a finite number, got '" + text + "'");
     return value;
   }
@@ -96,14 +128,25 @@ class Field {
     return v;
   }
   long long integer(long long lo, long long hi) const {
+    const auto range = [&] {
+      fail("must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + node_.Scalar());
+    };
+    // An integer literal is read exactly: through a double, 2^53 + 1 would silently become 2^53.
+    if (node_.IsScalar() && !quoted() && is_integer_literal(node_.Scalar())) {
+      const std::string& text = node_.Scalar();
+      const char* begin = text.data() + (text[0] == '+' ? 1 : 0);
+      long long v = 0;
+      const auto [end, error] = std::from_chars(begin, text.data() + text.size(), v);
+      if (error != std::errc() || end != text.data() + text.size() || v < lo || v > hi) range();
+      return v;
+    }
     const double v = number();
     if (v != std::floor(v)) fail("must be an integer, got " + node_.Scalar());
-    if (v < static_cast<double>(lo) || v > static_cast<double>(hi))
-      fail("must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + node_.Scalar());
+    if (v < static_cast<double>(lo) || v > static_cast<double>(hi)) range();
     return static_cast<long long>(v);
   }
   std::string text() const {
-    if (!node_.IsScalar()) fail("must be a string");
+    if (!node_.IsScalar()) fail("must be a string, got " + kind());
     return node_.Scalar();
   }
   std::string choice(std::initializer_list<const char*> options) const {
@@ -116,8 +159,9 @@ class Field {
     fail("unknown value '" + value + "' (expected one of: " + list + ")");
   }
   bool boolean() const {
-    if (!node_.IsScalar()) fail("must be true or false");
+    if (!node_.IsScalar()) fail("must be true or false, got " + kind());
     const auto& s = node_.Scalar();
+    if (quoted()) fail("must be true or false, got the quoted string '" + s + "'");
     if (s == "true" || s == "True" || s == "yes") return true;
     if (s == "false" || s == "False" || s == "no") return false;
     fail("must be true or false, got '" + s + "'");
@@ -137,6 +181,26 @@ class Field {
   const std::string* source_;
 };
 
+/// Keys are names and are given once: yaml-cpp keeps the first of two equal keys silently, and a
+/// list or mapping as a key names no field. Also bounds the nesting (no schema nests past 8).
+void check_structure(const YAML::Node& node, const std::string& path, const std::string& source, int depth = 0) {
+  constexpr int kMaxDepth = 64;
+  if (depth > kMaxDepth) Field(node, path, &source).fail("nested more than " + std::to_string(kMaxDepth) + " levels deep");
+  if (node.IsMap()) {
+    std::set<std::string> seen;
+    for (const auto& item : node) {
+      if (!item.first.IsScalar()) Field(item.first, path, &source).fail("a key must be a name, not a list or a mapping");
+      const std::string key = item.first.Scalar();
+      const std::string child = path.empty() ? key : path + "." + key;
+      if (!seen.insert(key).second) Field(item.first, child, &source).fail("duplicate key: given twice in one mapping");
+      check_structure(item.second, child, source, depth + 1);
+    }
+  } else if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i)
+      check_structure(node[i], path + "[" + std::to_string(i) + "]", source, depth + 1);
+  }
+}
+
 struct Units {
   double angle_to_rad = std::numbers::pi / 180.0;
   std::string length = "m", angle = "deg";
@@ -149,7 +213,10 @@ auto checked(const Field& f, Make&& make) {
   try {
     return make();
   } catch (const InvalidInput& e) {
-    f.fail(e.what());
+    // "name: rule" at the field "name" would name it twice.
+    const std::string& path = f.path();
+    const bool same = path.size() >= e.field().size() && path.compare(path.size() - e.field().size(), e.field().size(), e.field()) == 0;
+    f.fail(same ? std::string(e.what()).substr(e.field().size() + 2) : std::string(e.what()));
   }
 }
 
@@ -176,6 +243,7 @@ AngleErrorModelPtr parse_joint_error_with(const Field& f, const Units& units, st
 std::vector<double> angle_samples(const Field& f, const Units& units) {
   if (f.child("samples").present()) {
     if (f.child("file").present()) f.child("file").fail("give either samples or file, not both");
+    if (f.child("column").present()) f.child("column").fail("selects a column of a file: give it with file, not samples");
     const Field list = f.child("samples");
     auto values = numbers(list, units.angle_to_rad);
     if (values.empty()) list.fail("needs at least one measured value");
@@ -446,6 +514,8 @@ CartesianGridSpec parse_plane(const Field& f) {
   std::tie(g.x_min, g.x_max) = f.required("x").interval();
   std::tie(g.y_min, g.y_max) = f.required("y").interval();
   const bool per_axis = f.child("x_count").present() || f.child("y_count").present();
+  if (per_axis && f.child("count").present())
+    f.child("count").fail("give either count or x_count and y_count, not both");
   if (per_axis) {
     g.x_count = static_cast<std::size_t>(f.required("x_count").integer(1, 100000));
     g.y_count = static_cast<std::size_t>(f.required("y_count").integer(1, 100000));
@@ -456,6 +526,85 @@ CartesianGridSpec parse_plane(const Field& f) {
 }
 
 }  // namespace
+
+void validate_run_name(const std::string& name) {
+  if (name.empty()) throw InvalidInput("name", "must not be empty (it is the stem of every output file)");
+  if (name.size() > 200) throw InvalidInput("name", "must be at most 200 characters");
+  if (name == "." || name == "..") throw InvalidInput("name", "must not be '.' or '..'");
+  for (const char c : name) {
+    if (c == '/' || c == '\\')
+      throw InvalidInput("name", "must be a file stem without '/' or '\\' (outputs go into --out), got '" + name + "'");
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) throw InvalidInput("name", "must not hold control characters");
+  }
+}
+
+void validate_run_config(const RunConfig& c) {
+  const auto finite = [](double v, const std::string& field) {
+    if (!std::isfinite(v)) throw InvalidInput(field, "must be finite");
+  };
+  const auto count = [](std::size_t v, std::size_t hi, const std::string& field) {
+    if (v < 1 || v > hi) throw InvalidInput(field, "must lie in [1, " + std::to_string(hi) + "], got " + std::to_string(v));
+  };
+  const auto plane = [&](const CartesianGridSpec& g, const std::string& name) {
+    for (const auto& [v, key] : {std::pair{g.x_min, "x_min"}, {g.x_max, "x_max"}, {g.y_min, "y_min"}, {g.y_max, "y_max"}})
+      finite(v, name + "." + key);
+    if (!(g.x_min < g.x_max)) throw InvalidInput(name + ".x_max", "needs x_min < x_max");
+    if (!(g.y_min < g.y_max)) throw InvalidInput(name + ".y_max", "needs y_min < y_max");
+    count(g.x_count, 100000, name + ".x_count");
+    count(g.y_count, 100000, name + ".y_count");
+  };
+  validate_run_name(c.name);
+  if (c.angle_unit != "deg" && c.angle_unit != "rad") throw InvalidInput("angle_unit", "must be 'deg' or 'rad'");
+  c.chain.validate();
+  if (!c.fourier && !c.brute_force && !c.monte_carlo && !c.gaussian_first_order && !c.gaussian_second_order && !c.exact)
+    throw InvalidInput("methods", "enables no method");
+  if (c.threads < 0 || c.threads > 4096) throw InvalidInput("threads", "must lie in [0, 4096]");
+  if (c.brute_force && c.brute_force->samples_per_factor < 1)
+    throw InvalidInput("brute_force.samples_per_factor", "must be at least 1");
+  if (c.monte_carlo && c.monte_carlo->samples < 1) throw InvalidInput("monte_carlo.samples", "must be at least 1");
+  if (!c.cartesian && !c.polar && !c.orientation && !c.full)
+    throw InvalidInput("grids", "names no grid (cartesian, polar, orientation, full)");
+  if (c.cartesian) plane(*c.cartesian, "cartesian");
+  if (c.polar) {
+    if (!(std::isfinite(c.polar->r_max) && c.polar->r_max > 0)) throw InvalidInput("polar.r_max", "must be finite and > 0");
+    count(c.polar->r_count, 100000, "polar.r_count");
+    count(c.polar->phi_count, 100000, "polar.phi_count");
+  }
+  if (c.orientation) {
+    count(c.orientation->count, 1000000, "orientation.count");
+    if (const auto& r = c.orientation->range) {
+      finite(r->first, "orientation.range");
+      finite(r->second, "orientation.range");
+      if (!(r->first < r->second)) throw InvalidInput("orientation.range", "needs lo < hi");
+      if (r->second - r->first > 2 * std::numbers::pi * (1.0 + 1e-12))
+        throw InvalidInput("orientation.range", "spans more than a full turn");
+    }
+  }
+  if (c.full) {
+    plane(c.full->plane, "full.plane");
+    count(c.full->theta_count, 100000, "full.theta_count");
+  }
+  const FourierSpec& f = c.fourier_spec;
+  if (f.band_limit < 0 || f.band_limit > kMaxBandLimit)
+    throw InvalidInput("fourier_spec.band_limit", "must lie in [0, " + std::to_string(kMaxBandLimit) + "]");
+  f.quadrature.validate();
+  if (f.resolution_tolerance && !(*f.resolution_tolerance > 0.0 && *f.resolution_tolerance < 0.1))
+    throw InvalidInput("fourier_spec.resolution_tolerance", "must lie in (0, 0.1)");
+  if (f.frame != "base" && f.frame != "tool") throw InvalidInput("fourier_spec.frame", "must be 'base' or 'tool'");
+  if (f.frame == "tool" && c.full) throw InvalidInput("full", "the full density is not available with fourier.frame: tool");
+  if (f.frame == "tool" && f.accuracy.accurate())
+    throw InvalidInput("fourier_spec.accuracy", "tolerance and p_max work in the base frame: not with frame 'tool'");
+  if (f.accuracy.tolerance && !(*f.accuracy.tolerance >= 1e-10 && *f.accuracy.tolerance <= 0.5))
+    throw InvalidInput("fourier_spec.accuracy.tolerance", "must lie in [1e-10, 0.5]");
+  if (f.accuracy.p_max && !(std::isfinite(*f.accuracy.p_max) && *f.accuracy.p_max > 0.0))
+    throw InvalidInput("fourier_spec.accuracy.p_max", "must be finite and > 0");
+  if (f.accuracy.window) f.accuracy.window->validate();
+  if (c.queries) {
+    if (!c.fourier) throw InvalidInput("queries", "answers come from the Fourier transform: enable fourier");
+    c.queries->validate();
+  }
+  if (c.exact) SE2ExactDensity probe(c.chain);  // throws InvalidInput ("exact") for chains it cannot do
+}
 
 RunConfig parse_run_config(const std::string& yaml_text, const std::string& source) {
   YAML::Node root;
@@ -468,8 +617,15 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
   config.source = source;
   const Field top(root, "", &config.source);
   if (!top.present()) throw ConfigError(source, "", "the file is empty");
+  check_structure(root, "", config.source);
   top.expect_map({"name", "units", "chain", "fourier", "methods", "grids", "outputs", "threads", "queries"});
-  if (top.child("name").present()) config.name = top.child("name").text();
+  if (const Field n = top.child("name"); n.present()) {
+    config.name = n.text();
+    checked(n, [&] {
+      validate_run_name(config.name);
+      return 0;
+    });
+  }
 
   Units units;
   {
@@ -507,12 +663,21 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
       }
     }
     parse_fourier_accuracy(f, config.fourier_spec);
+    // The accurate path (tolerance, p_max) computes in the base frame; the tool frame would drop it.
+    if (config.fourier_spec.frame == "tool")
+      for (const char* key : {"tolerance", "p_max"})
+        if (f.child(key).present()) f.child(key).fail("works in the base frame: not with fourier.frame: tool");
   }
 
   if (const Field m = top.child("methods"); m.present()) {
     m.expect_map({"fourier", "brute_force", "monte_carlo", "gaussian_first_order", "gaussian_second_order", "exact"});
     if (m.child("fourier").present()) config.fourier = m.child("fourier").boolean();
     if (m.child("exact").present()) config.exact = m.child("exact").boolean();
+    if (config.exact)  // fail now, not after the other methods have run
+      checked(m.child("exact"), [&] {
+        SE2ExactDensity probe(config.chain);
+        return 0;
+      });
     if (m.child("gaussian_first_order").present())
       config.gaussian_first_order = m.child("gaussian_first_order").boolean();
     if (m.child("gaussian_second_order").present())
@@ -583,16 +748,31 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
       spec.target = SE2(t.child("x").number_or(spec.target.x()), t.child("y").number_or(spec.target.y()),
                         t.child("theta").present() ? t.child("theta").number() * units.angle_to_rad : spec.target.theta());
     }
-    for (double e : numbers(q.required("eps"), 1.0))
+    // Each list asks distinct questions: empty lists ask none and repeated values ask one twice.
+    auto values = [](const Field& f, double scale) {
+      const auto v = numbers(f, scale);
+      if (v.empty()) f.fail("needs at least one value (leave the key out to ask nothing)");
+      for (std::size_t i = 0; i < v.size(); ++i)
+        for (std::size_t j = 0; j < i; ++j)
+          if (v[i] == v[j]) {
+            std::ostringstream value;
+            value << v[i] / scale;
+            f.fail("duplicate value " + value.str() + " in the list");
+          }
+      return v;
+    };
+    spec.eps = values(q.required("eps"), 1.0);
+    for (double e : spec.eps)
       if (!(e > 0.0)) q.child("eps").fail("radii must be > 0, got " + std::to_string(e));
-    spec.eps = numbers(q.required("eps"), 1.0);
     if (const Field d = q.child("delta"); d.present()) {
-      for (double v : numbers(d, 1.0))
-        if (!(v > 0.0)) d.fail("half-widths must be > 0, got " + std::to_string(v));
-      spec.delta = numbers(d, units.angle_to_rad);
+      spec.delta = values(d, units.angle_to_rad);
+      for (double v : spec.delta)
+        if (!(v > 0.0)) d.fail("half-widths must be > 0, got " + std::to_string(v / units.angle_to_rad));
     }
-    auto probabilities = [](const Field& f) {
-      const auto v = numbers(f, 1.0);
+    // radii: [] and hdr: [] are allowed: they turn off the default questions.
+    auto probabilities = [&](const Field& f) {
+      if (f.is_sequence() && f.items().empty()) return std::vector<double>{};
+      const auto v = values(f, 1.0);
       for (double x : v)
         if (!(x > 0.0 && x < 1.0)) f.fail("probabilities must lie in (0, 1), got " + std::to_string(x));
       return v;
@@ -616,6 +796,9 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
 }
 
 RunConfig load_run_config(const std::filesystem::path& path) {
+  if (path.empty()) throw ConfigError("config", "", "the path is empty");
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw ConfigError(path.string(), "", "is a directory, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path.string(), "", "cannot read the file");
   std::ostringstream text;

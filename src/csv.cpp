@@ -1,7 +1,10 @@
 #include "kinerr/csv.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <locale>
 #include <sstream>
 
@@ -27,11 +30,27 @@ std::vector<std::string> split(const std::string& line) {
   return cells;
 }
 
-bool to_number(const std::string& cell, double& value) {
-  if (cell.empty()) return false;
+enum class Cell { number, non_finite, empty, text };
+
+/// Classifies a cell: "nan", "inf", "-Infinity" and overflowing literals (1e999) are numbers that
+/// are not finite, so that a first record holding one is refused rather than taken as a header.
+Cell classify(const std::string& cell, double& value) {
+  if (cell.empty()) return Cell::empty;
+  std::string lower = cell;
+  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+  const std::string unsigned_part = lower[0] == '+' || lower[0] == '-' ? lower.substr(1) : lower;
+  if (unsigned_part == "nan" || unsigned_part == "inf" || unsigned_part == "infinity") return Cell::non_finite;
   std::istringstream in(cell);
   in.imbue(std::locale::classic());
-  return static_cast<bool>(in >> value) && (in >> std::ws).eof();
+  value = 0.0;
+  if (!(in >> value)) {
+    // num_get stores +-max on overflow: a number, but not a double.
+    if (std::abs(value) == std::numeric_limits<double>::max() && (in.clear(), (in >> std::ws).eof()))
+      return Cell::non_finite;
+    return Cell::text;
+  }
+  if (!(in >> std::ws).eof()) return Cell::text;
+  return std::isfinite(value) ? Cell::number : Cell::non_finite;
 }
 
 }  // namespace
@@ -55,23 +74,34 @@ CsvTable parse_csv(const std::string& text, const std::string& source, const std
   bool first = true;
   while (std::getline(in, line)) {
     ++number;
+    if (number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a UTF-8 byte order mark
     const std::string content = trim(line);
     if (content.empty() || content[0] == '#') continue;
     const auto cells = split(content);
+    const std::string where = source + " line " + std::to_string(number);
     std::vector<double> values(cells.size());
-    bool numeric = true;
-    for (std::size_t j = 0; j < cells.size(); ++j)
-      numeric = numeric && to_number(cells[j], values[j]);
-    if (first && !numeric) {
+    std::vector<Cell> kinds(cells.size());
+    for (std::size_t j = 0; j < cells.size(); ++j) kinds[j] = classify(cells[j], values[j]);
+    const bool has_text = std::find(kinds.begin(), kinds.end(), Cell::text) != kinds.end();
+    if (first && has_text) {  // a header of column names
+      for (std::size_t j = 0; j < cells.size(); ++j) {
+        if (cells[j].empty()) throw InvalidInput(field, where + ": header column " + std::to_string(j + 1) + " has no name");
+        for (std::size_t k = 0; k < j; ++k)
+          if (cells[k] == cells[j]) throw InvalidInput(field, where + ": header names column '" + cells[j] + "' twice");
+      }
       table.header = cells;
       first = false;
       continue;
     }
-    const std::string where = source + " line " + std::to_string(number);
-    if (!numeric)
-      throw InvalidInput(field, where + ": every cell must be a number: '" + content + "'");
-    for (double v : values)
-      if (!std::isfinite(v)) throw InvalidInput(field, where + ": values must be finite");
+    const auto column_name = [&](std::size_t j) {
+      return "column " + std::to_string(j + 1) + (j < table.header.size() ? " ('" + table.header[j] + "')" : std::string());
+    };
+    for (std::size_t j = 0; j < cells.size(); ++j) {
+      if (kinds[j] == Cell::text || kinds[j] == Cell::empty)
+        throw InvalidInput(field, where + ": every cell must be a number, " + column_name(j) + " holds '" + cells[j] + "'");
+      if (kinds[j] == Cell::non_finite)
+        throw InvalidInput(field, where + ": values must be finite, " + column_name(j) + " holds '" + cells[j] + "'");
+    }
     const std::size_t expected = !table.rows.empty()     ? table.rows.front().size()
                                  : !table.header.empty() ? table.header.size()
                                                          : values.size();
@@ -87,6 +117,8 @@ CsvTable parse_csv(const std::string& text, const std::string& source, const std
 }
 
 CsvTable read_csv(const std::filesystem::path& path, const std::string& field) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InvalidInput(field, path.string() + " is a directory, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InvalidInput(field, "cannot read the file " + path.string());
   std::ostringstream text;

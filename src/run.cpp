@@ -102,6 +102,7 @@ std::map<std::string, GridDensity> make_grids(const RunConfig& config) {
 }
 
 RunResult execute_run(const RunConfig& config) {
+  validate_run_config(config);  // configurations built in code meet the file's rules too
   RunResult result;
   result.config = config;
   const auto factors = factorize(config.chain);

@@ -76,6 +76,18 @@ struct RunConfig {
   std::optional<QuerySpec> queries;
 };
 
+/// The run name is the stem of every output file: non-empty, at most 200 characters, no path
+/// separator ('/', '\\'), no control character, not "." or "..".
+/// @throws InvalidInput ("name") otherwise.
+void validate_run_name(const std::string& name);
+
+/// Checks a RunConfig built in code (C++ or Python) against the rules parse_run_config()
+/// enforces for files (docs/validation.md): finite chain, at least one method and one grid, grid
+/// extents and counts, band limit, p-grid, threads, frame and the combinations that exclude each
+/// other. execute_run() calls it first, so a bad configuration fails before any computing.
+/// @throws InvalidInput naming the member ("cartesian.x_count", "fourier_spec.band_limit", ...).
+void validate_run_config(const RunConfig& config);
+
 /// Parses YAML text; `source` names it in messages.
 /// @throws ConfigError ("SOURCE: FIELD: problem") for malformed YAML, unknown keys, wrong types,
 ///         missing required keys and values that break a rule.

@@ -3,7 +3,9 @@
 //
 // Format: comma-separated numbers, one record per line; blank lines and lines starting with '#'
 // are ignored; the first non-comment line may be a header of column names (it is taken as a
-// header if any of its cells is not a number). Every record must have as many cells as the first.
+// header if any of its cells is text that is not a number; "nan", "inf" and 1e999 are numbers,
+// and refused as not finite). Header names are non-empty and distinct; a UTF-8 byte order mark
+// is skipped. Every record must have as many cells as the first. Rules: docs/validation.md.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -22,9 +24,11 @@ struct CsvTable {
 };
 
 /// Parses CSV text. @throws InvalidInput ("FIELD: SOURCE line N: problem") for a cell that is
-/// not a finite number, records of different lengths, or no records at all.
+/// not a finite number, records of different lengths, an empty or repeated header name, or no
+/// records at all.
 CsvTable parse_csv(const std::string& text, const std::string& source, const std::string& field);
-/// Reads and parses a file. @throws InvalidInput naming `field` and the path if it cannot be read.
+/// Reads and parses a file. @throws InvalidInput naming `field` and the path if it cannot be read
+/// or is a directory.
 CsvTable read_csv(const std::filesystem::path& path, const std::string& field);
 
 }  // namespace kinerr

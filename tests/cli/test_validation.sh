@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# The CLI rules of docs/validation.md (V-cli-*), one check each: exit code 2, one line on stderr
+# that names the field (or the argument) and the rule, nothing on stdout, no output file.
+# tests/test_validation.cpp checks that every V-cli ID documented is checked here.
+set -u
+kinerr="$1"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+cat > "$work/good.yaml" <<'YAML'
+name: tiny
+units: {length: m, angle: deg}
+chain: {links: [{length: 1, joint_error: {family: wrapped_normal, stddev: 5}}]}
+fourier: {band_limit: 4}
+grids: {orientation: {count: 8}}
+outputs: {png: false}
+YAML
+
+# expect_refusal ID FIELD RULE -- ARGS...: runs kinerr ARGS and checks the refusal.
+expect_refusal() {
+  local id="$1" field="$2" rule="$3"
+  shift 4
+  "$kinerr" "$@" > "$work/$id.out" 2> "$work/$id.err"
+  local code=$?
+  [ "$code" = 2 ] || fail "$id: exit code $code, expected 2 ($(cat "$work/$id.err"))"
+  [ "$(wc -l < "$work/$id.err")" = 1 ] || fail "$id: stderr is not one line: $(cat "$work/$id.err")"
+  grep -qF -- "$field" "$work/$id.err" || fail "$id: message does not name '$field': $(cat "$work/$id.err")"
+  grep -qF -- "$rule" "$work/$id.err" || fail "$id: message does not state '$rule': $(cat "$work/$id.err")"
+  [ ! -s "$work/$id.out" ] || fail "$id: printed on stdout: $(cat "$work/$id.out")"
+}
+
+expect_refusal V-cli-missing-config "config" "is required" -- run
+expect_refusal V-cli-nonexistent-config "$work/none.yaml" "cannot read the file" -- run "$work/none.yaml" --out "$work/o1"
+mkdir -p "$work/a-directory.yaml"
+expect_refusal V-cli-config-directory "a-directory.yaml" "is a directory, not a file" -- run "$work/a-directory.yaml" --out "$work/o2"
+expect_refusal V-cli-empty-config-path "config" "the path is empty" -- run "" --out "$work/o3"
+expect_refusal V-cli-unknown-flag "--frobnicate" "not expected" -- run "$work/good.yaml" --frobnicate
+expect_refusal V-cli-unknown-subcommand "frobnicate" "unknown command" -- frobnicate
+expect_refusal V-cli-no-subcommand "subcommand" "required" --
+expect_refusal V-cli-extra-argument "second.yaml" "not expected" -- run "$work/good.yaml" "$work/second.yaml"
+expect_refusal V-cli-out-missing-value "--out" "required" -- run "$work/good.yaml" --out
+touch "$work/a-file"
+expect_refusal V-cli-out-file "--out" "exists and is not a directory" -- run "$work/good.yaml" --out "$work/a-file"
+expect_refusal V-cli-out-unwritable "--out" "cannot create the directory" -- run "$work/good.yaml" --out "$work/a-file/sub"
+expect_refusal V-cli-out-unwritable "--out" "cannot create the directory" -- paper --out "$work/a-file/sub"
+# A bad configuration: the file, the field (with its line) and the rule on one line.
+printf 'units: {length: m, angle: deg}\nchain: {links: [{length: -1}]}\ngrids: {orientation: {count: 8}}\n' > "$work/bad.yaml"
+expect_refusal V-cli-bad-config "bad.yaml: chain.links[0].length (line 2)" "must be >= 0" -- run "$work/bad.yaml" --out "$work/o4"
+[ ! -e "$work/o4" ] || fail "V-cli-bad-config: created --out for a configuration it refused"
+# A key holding a line break is quoted on the same line.
+printf 'units: {length: m, angle: deg}\n"a\\nb": 1\nchain: {links: [{length: 1}]}\ngrids: {orientation: {count: 8}}\n' > "$work/newline.yaml"
+expect_refusal V-cli-one-line 'a\nb' "unknown key" -- run "$work/newline.yaml" --out "$work/o5"
+
+# The valid configuration still runs (the checks above are not refusing everything).
+"$kinerr" run "$work/good.yaml" --out "$work/good-out" > /dev/null 2> "$work/good.err" || fail "good config: $(cat "$work/good.err")"
+[ -s "$work/good-out/tiny-report.json" ] || fail "good config wrote no report"
+[ ! -e "$work/good-out/.kinerr-write-test" ] || fail "the --out write test left its probe behind"
+"$kinerr" --help > /dev/null 2>&1 || fail "--help exits non-zero"
+
+if [ "$failures" = 0 ]; then echo "cli validation: all checks passed"; exit 0; fi
+echo "cli validation: $failures failure(s)"; exit 1
