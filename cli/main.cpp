@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include "kinerr/config.hpp"
@@ -15,6 +16,7 @@
 #include "kinerr/plot.hpp"
 #include "kinerr/run.hpp"
 #include "kinerr/se2_exact.hpp"
+#include "progress_bar.hpp"
 
 namespace {
 
@@ -23,6 +25,28 @@ std::string one_line(std::string message) {
   for (std::size_t i = 0; (i = message.find_first_of("\r\n", i)) != std::string::npos;)
     message.replace(i, 1, message[i] == '\n' ? "\\n" : "\\r");
   return message;
+}
+
+/// --progress, --max-memory-gb, --max-seconds (docs/resources.md).
+struct RunFlags {
+  kinerr_cli::ProgressMode progress = kinerr_cli::ProgressMode::automatic;
+  double max_memory_gb = 0.0, max_seconds = 0.0;  // 0: the configuration's (or default) limits
+};
+RunFlags flags;
+
+/// The configuration with the command line's limits applied.
+kinerr::RunConfig with_flags(kinerr::RunConfig config) {
+  if (flags.max_memory_gb > 0.0) config.limits.max_memory_bytes = flags.max_memory_gb * 1e9;
+  if (flags.max_seconds > 0.0) config.limits.max_seconds = flags.max_seconds;
+  return config;
+}
+
+/// execute_run() with a progress bar on stderr as --progress asks.
+kinerr::RunResult execute_with_progress(const kinerr::RunConfig& config) {
+  kinerr_cli::ProgressBar bar(flags.progress, flags.progress == kinerr_cli::ProgressMode::never
+                                                  ? kinerr::RunEstimate{}
+                                                  : kinerr::estimate_run(config));
+  return kinerr::execute_run(config, bar.callback());
 }
 
 constexpr int kExitBadInput = 2;
@@ -45,8 +69,8 @@ int run_paper(const std::filesystem::path& out_dir) {
   table << "sigma2  method        time [ms]   mass     most neg.   L1 vs brute  TV vs brute  L1 vs MC  L1 vs exact\n";
   nlohmann::json report;
   for (const Case c : {Case{0.1, "figure2"}, Case{0.3, "figure3"}}) {
-    const kinerr::RunConfig config = kinerr::paper_run_config(c.sigma2);
-    const kinerr::RunResult result = kinerr::execute_run(config);
+    const kinerr::RunConfig config = with_flags(kinerr::paper_run_config(c.sigma2));
+    const kinerr::RunResult result = execute_with_progress(config);
     kinerr::RunConfig written = config;
     written.outputs.png = false;  // the paper's own two-panel figure is drawn below
     kinerr::RunResult to_write = result;
@@ -148,9 +172,9 @@ void prepare_output_directory(const std::filesystem::path& out_dir) {
 }
 
 int run_config(const std::filesystem::path& config_path, const std::filesystem::path& out_dir) {
-  const kinerr::RunConfig config = kinerr::load_run_config(config_path);
+  const kinerr::RunConfig config = with_flags(kinerr::load_run_config(config_path));
   prepare_output_directory(out_dir);
-  const kinerr::RunResult result = kinerr::execute_run(config);
+  const kinerr::RunResult result = execute_with_progress(config);
   kinerr::write_run_outputs(result, out_dir);
   std::cout << kinerr::format_summary(result) << "outputs written to " << out_dir.string() << "\n";
   return 0;
@@ -170,6 +194,23 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "Run a configuration file (YAML)");
   run->add_option("config", config_path, "configuration file")->required();
   run->add_option("--out", out_dir, "output directory")->capture_default_str();
+  const std::map<std::string, kinerr_cli::ProgressMode> progress_modes{
+      {"auto", kinerr_cli::ProgressMode::automatic},
+      {"always", kinerr_cli::ProgressMode::always},
+      {"never", kinerr_cli::ProgressMode::never}};
+  for (CLI::App* sub : {paper, run}) {
+    sub->add_option("--progress", flags.progress,
+                    "progress bars on stderr: auto (for tasks estimated or running beyond 2 s), always, never")
+        ->transform(CLI::CheckedTransformer(progress_modes, CLI::ignore_case))
+        ->default_str("auto");
+    sub->add_option("--max-memory-gb", flags.max_memory_gb,
+                    "refuse runs estimated to need more memory (default: limits.max_memory_gb, else half the "
+                    "physical memory)")
+        ->check(CLI::PositiveNumber);
+    sub->add_option("--max-seconds", flags.max_seconds,
+                    "refuse runs estimated to take longer (default: limits.max_seconds, else 3600)")
+        ->check(CLI::PositiveNumber);
+  }
 
   try {
     app.parse(argc, argv);

@@ -8,7 +8,9 @@ add_library(kinerr
   joint_error_families.cpp
   parallel.cpp
   plot.cpp
+  progress.cpp
   quadrature.cpp
+  resources.cpp
   run.cpp
   se2_chain.cpp
   se2_accuracy.cpp

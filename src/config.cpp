@@ -618,7 +618,8 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
   const Field top(root, "", &config.source);
   if (!top.present()) throw ConfigError(source, "", "the file is empty");
   check_structure(root, "", config.source);
-  top.expect_map({"name", "units", "chain", "fourier", "methods", "grids", "outputs", "threads", "queries"});
+  top.expect_map({"name", "units", "chain", "fourier", "methods", "grids", "outputs", "threads", "queries",
+                  "limits"});
   if (const Field n = top.child("name"); n.present()) {
     config.name = n.text();
     checked(n, [&] {
@@ -791,6 +792,11 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     if (o.child("npy").present()) config.outputs.npy = o.child("npy").boolean();
     if (o.child("png").present()) config.outputs.png = o.child("png").boolean();
     if (o.child("report").present()) config.outputs.report = o.child("report").boolean();
+  }
+  if (const Field l = top.child("limits"); l.present()) {  // docs/resources.md
+    l.expect_map({"max_memory_gb", "max_seconds"});
+    if (l.child("max_memory_gb").present()) config.limits.max_memory_bytes = l.child("max_memory_gb").positive() * 1e9;
+    if (l.child("max_seconds").present()) config.limits.max_seconds = l.child("max_seconds").positive();
   }
   return config;
 }

@@ -9,6 +9,7 @@
 #include "kinerr/errors.hpp"
 #include "kinerr/io.hpp"
 #include "kinerr/plot.hpp"
+#include "kinerr/resources.hpp"
 #include "kinerr/se2_accuracy.hpp"
 #include "kinerr/se2_exact.hpp"
 #include "kinerr/se2_gaussian.hpp"
@@ -101,19 +102,30 @@ std::map<std::string, GridDensity> make_grids(const RunConfig& config) {
   return grids;
 }
 
-RunResult execute_run(const RunConfig& config) {
+RunResult execute_run(const RunConfig& config) { return execute_run(config, ProgressCallback()); }
+
+RunResult execute_run(const RunConfig& config, const ProgressCallback& progress) {
   validate_run_config(config);  // configurations built in code meet the file's rules too
+  // fourier.resolution is chosen first (at most 25 spectrum probes): the estimate needs it.
+  const auto resolution_start = Clock::now();
+  std::optional<Resolution> resolution;
+  if (config.fourier && config.fourier_spec.resolution_tolerance)
+    resolution = choose_resolution(config.chain, *config.fourier_spec.resolution_tolerance);
+  const double resolution_seconds = seconds_since(resolution_start);
+  // Refused before anything large is allocated (docs/resources.md).
+  check_resources(estimate_run(config, resolution ? &*resolution : nullptr), config);
   RunResult result;
   result.config = config;
   const auto factors = factorize(config.chain);
   const auto grids = make_grids(config);
   const nlohmann::json chain_json = config.chain.describe();
+  // Methods without their own progress report as one unit each.
+  auto stage = [&](const char* task) { return std::make_unique<ProgressTracker>(progress, task, 1); };
 
   if (config.fourier) {
-    const auto start = Clock::now();
-    std::optional<Resolution> resolution;
-    if (config.fourier_spec.resolution_tolerance)
-      resolution = choose_resolution(config.chain, *config.fourier_spec.resolution_tolerance);
+    const auto stage_progress = stage("fourier");
+    const auto start = Clock::now() - std::chrono::duration_cast<Clock::duration>(
+                                          std::chrono::duration<double>(resolution_seconds));
     SE2SpectrumPlan plan = resolution ? SE2SpectrumPlan(resolution->band_limit, resolution->quadrature)
                                       : SE2SpectrumPlan(config.fourier_spec.band_limit, config.fourier_spec.quadrature);
     plan.set_threads(config.threads);
@@ -153,6 +165,7 @@ RunResult execute_run(const RunConfig& config) {
         if (out.count(name)) out[name] = clip_and_renormalise(out[name]);
     for (auto& [name, density] : out) density.parameters.update(parameters);
     result.seconds["fourier"] = seconds_since(start);
+    stage_progress->finish();
     if (config.queries) {
       const auto queries_start = Clock::now();
       result.queries = answer_queries(plan, model, *config.queries);
@@ -176,6 +189,7 @@ RunResult execute_run(const RunConfig& config) {
     result.seconds[method] = seconds_since(start);
   };
   if (config.exact) {
+    const auto stage_progress = stage("exact");
     const auto start = Clock::now();
     ExactOptions options;
     options.threads = config.threads;
@@ -187,20 +201,30 @@ RunResult execute_run(const RunConfig& config) {
       result.densities["exact"][name] = std::move(d);
     }
     result.seconds["exact"] = seconds_since(start);
+    stage_progress->finish();
   }
-  if (config.brute_force)
-    run_sampler("brute_force", [&](std::span<GridDensity> g) { brute_force(factors, g, *config.brute_force); });
-  if (config.monte_carlo)
-    run_sampler("monte_carlo", [&](std::span<GridDensity> g) { monte_carlo(config.chain, g, *config.monte_carlo); });
+  if (config.brute_force) {
+    BruteForceOptions options = *config.brute_force;
+    options.progress = progress;
+    run_sampler("brute_force", [&](std::span<GridDensity> g) { brute_force(factors, g, options); });
+  }
+  if (config.monte_carlo) {
+    MonteCarloOptions options = *config.monte_carlo;
+    options.progress = progress;
+    run_sampler("monte_carlo", [&](std::span<GridDensity> g) { monte_carlo(config.chain, g, options); });
+  }
   if (result.queries && config.monte_carlo) {
+    const auto stage_progress = stage("monte_carlo_queries");
     const auto start = Clock::now();
     result.query_monte_carlo = monte_carlo_queries(factors, *config.queries, *result.queries, *config.monte_carlo);
     result.seconds["monte_carlo_queries"] = seconds_since(start);
+    stage_progress->finish();
   }
   for (const GaussianOrder order : {GaussianOrder::first, GaussianOrder::second}) {
     if (!(order == GaussianOrder::first ? config.gaussian_first_order : config.gaussian_second_order)) continue;
-    const auto start = Clock::now();
     const std::string method = std::string("gaussian_") + to_string(order);
+    const auto stage_progress = stage(method.c_str());
+    const auto start = Clock::now();
     const SE2Gaussian gaussian = propagate_gaussian(factors, order);
     for (const auto& [name, grid] : grids) {
       GridDensity d = gaussian_density(gaussian, grid, config.threads);
@@ -210,6 +234,7 @@ RunResult execute_run(const RunConfig& config) {
       result.densities[method][name] = std::move(d);
     }
     result.seconds[method] = seconds_since(start);
+    stage_progress->finish();
   }
   return result;
 }

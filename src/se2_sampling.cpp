@@ -496,6 +496,7 @@ void run_monte_carlo(const ChainPlan& plan, std::span<GridDensity> grids,
   std::vector<std::vector<std::uint64_t>> outside(threads);
   std::atomic<std::uint64_t> next_block{0};
   std::atomic<bool> stop{false};
+  ProgressTracker progress(options.progress, "monte_carlo", options.samples);
 
   run_threads(static_cast<int>(threads), [&](int t) {
     std::vector<std::uint64_t>& my_counts = counts[t];
@@ -544,12 +545,14 @@ void run_monte_carlo(const ChainPlan& plan, std::span<GridDensity> grids,
             }
           }
         }
+        progress.advance(n);
       }
     } catch (...) {
       stop = true;
       throw;
     }
   });
+  progress.finish();
 
   // Integer counts: the sums do not depend on which thread drew which block.
   std::vector<double> cell_weight(set.total_cells);
@@ -652,6 +655,7 @@ void brute_force(std::span<const SE2FactorPtr> factors, std::span<GridDensity> g
   std::mutex merge_mutex;
   std::condition_variable merge_turn;
   std::uint64_t merged = 0;
+  ProgressTracker progress(options.progress, "brute_force", poses);
 
   run_threads(threads, [&](int) {
     std::vector<double> chunk_weight(kChunk);
@@ -708,8 +712,10 @@ void brute_force(std::span<const SE2FactorPtr> factors, std::span<GridDensity> g
       ++merged;
       lock.unlock();
       merge_turn.notify_all();
+      progress.advance(n);
     }
   });
+  progress.finish();
 
   const double total = total_weight.value();
   if (!(total > 0.0)) throw InvalidInput("factors", "enumerated weights sum to zero");

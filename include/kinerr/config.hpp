@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "kinerr/resources.hpp"
 #include "kinerr/se2_accuracy.hpp"
 #include "kinerr/se2_chain.hpp"
 #include "kinerr/se2_queries.hpp"
@@ -74,6 +75,9 @@ struct RunConfig {
   OutputSpec outputs;
   /// queries: tolerance questions answered from the Fourier transform (se2_queries.hpp).
   std::optional<QuerySpec> queries;
+  /// limits: the memory and time a run may need (docs/resources.md); execute_run() refuses a
+  /// configuration whose estimate exceeds them.
+  ResourceLimits limits;
 };
 
 /// The run name is the stem of every output file: non-empty, at most 200 characters, no path

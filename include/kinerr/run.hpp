@@ -11,6 +11,7 @@
 
 #include "kinerr/config.hpp"
 #include "kinerr/grid.hpp"
+#include "kinerr/progress.hpp"
 #include "kinerr/se2_queries.hpp"
 
 namespace kinerr {
@@ -31,8 +32,14 @@ struct RunResult {
 /// The grids a configuration asks for, empty (values allocated, zero).
 std::map<std::string, GridDensity> make_grids(const RunConfig& config);
 
-/// Runs every enabled method on every grid. @throws InvalidInput, ResourceLimit.
+/// Runs every enabled method on every grid. The run's estimated memory and time (estimate_run())
+/// are checked against config.limits first. @throws ResourceLimit for a run beyond the limits
+/// (check_resources()), InvalidInput.
 RunResult execute_run(const RunConfig& config);
+/// The same, reporting progress: Monte Carlo per sample, brute force per pose, the other methods
+/// as one unit each (tasks named like the methods, "monte_carlo_queries" for the query check).
+/// The results are those of execute_run(config).
+RunResult execute_run(const RunConfig& config, const ProgressCallback& progress);
 
 /// Per grid: mass and most negative value of each method, L1 and L-infinity between each pair.
 nlohmann::json compare_methods(const RunResult& result);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "kinerr/grid.hpp"
+#include "kinerr/progress.hpp"
 #include "kinerr/se2_chain.hpp"
 
 namespace kinerr {
@@ -17,6 +18,9 @@ struct MonteCarloOptions {
   /// no more than there are blocks, and fewer if the per-thread count arrays (8 bytes per cell of
   /// all grids) would exceed 1 GiB together.
   int threads = 0;
+  /// Reports finished samples (task "monte_carlo", one report per finished block at most);
+  /// empty: none. Does not change the result.
+  ProgressCallback progress;
 };
 
 struct BruteForceOptions {
@@ -24,6 +28,8 @@ struct BruteForceOptions {
   /// equal-probability midpoint quantiles F^{-1}((i + 1/2)/K), i = 0..K-1, each of weight 1/K.
   int samples_per_factor = 60;
   int threads = 0;  ///< 0: all hardware threads. The result does not depend on it.
+  /// Reports finished poses (task "brute_force"); empty: none. Does not change the result.
+  ProgressCallback progress;
 };
 
 /// Histograms of the end pose g_1 g_2 ... g_K of `factors` (base first) on each of `grids`
