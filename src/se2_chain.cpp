@@ -164,12 +164,20 @@ class FixedTransform final : public SE2Factor {
     const auto nodes = static_cast<std::size_t>(rows.rows());
     std::vector<char> live(static_cast<std::size_t>(d), 0);
     int lo = d, hi = -1;
-    for (int c = 0; c < d; ++c)
-      if (rows.col(c).cwiseAbs2().maxCoeff() >= kNegligibleRowEntry * kNegligibleRowEntry) {
-        live[static_cast<std::size_t>(c)] = 1;
-        lo = std::min(lo, c);
-        hi = std::max(hi, c);
+    constexpr double kNegligibleSquare = kNegligibleRowEntry * kNegligibleRowEntry;
+    for (int c = 0; c < d; ++c) {
+      // Live at the first entry that is not negligible (a NaN counts as live: it must propagate).
+      const cd* column = rows.col(c).data();
+      for (std::size_t i = 0; i < nodes; ++i) {
+        const double re = column[i].real(), im = column[i].imag();
+        if (!(re * re + im * im < kNegligibleSquare)) {
+          live[static_cast<std::size_t>(c)] = 1;
+          lo = std::min(lo, c);
+          hi = std::max(hi, c);
+          break;
+        }
       }
+    }
     if (hi < 0) {
       rows.setZero();
       return;
@@ -191,10 +199,11 @@ class FixedTransform final : public SE2Factor {
       const cd beta = (*betas)[static_cast<std::size_t>(c)];
       double* r_col = re.data() + static_cast<std::size_t>(c) * nodes;
       double* i_col = im.data() + static_cast<std::size_t>(c) * nodes;
-      for (std::size_t i = 0; i < nodes; ++i) {
-        const cd v = rows(static_cast<Eigen::Index>(i), c) * beta;
-        r_col[i] = v.real();
-        i_col[i] = v.imag();
+      const cd* column = rows.col(c).data();
+      for (std::size_t i = 0; i < nodes; ++i) {  // v * beta, written out: no NaN/Inf recovery branch
+        const double v_re = column[i].real(), v_im = column[i].imag();
+        r_col[i] = v_re * beta.real() - v_im * beta.imag();
+        i_col[i] = v_re * beta.imag() + v_im * beta.real();
       }
     }
     bool symmetric = lo + hi == 2 * band;
@@ -216,8 +225,10 @@ class FixedTransform final : public SE2Factor {
       const cd scale = (*scales)[static_cast<std::size_t>(c_out)];
       const double* r_col = sum_re.data() + static_cast<std::size_t>(c_out) * nodes;
       const double* i_col = sum_im.data() + static_cast<std::size_t>(c_out) * nodes;
+      cd* column = rows.col(c_out).data();
       for (std::size_t i = 0; i < nodes; ++i)
-        rows(static_cast<Eigen::Index>(i), c_out) = cd(r_col[i], i_col[i]) * scale;
+        column[i] = cd(r_col[i] * scale.real() - i_col[i] * scale.imag(),
+                       r_col[i] * scale.imag() + i_col[i] * scale.real());
     }
     if (symmetric)
       for (int n = 1; n <= out_hi - band; ++n) {

@@ -1,5 +1,6 @@
 #include "kinerr/se2_synthesis.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -65,31 +66,66 @@ SE2PolarSynthesis::SE2PolarSynthesis(const SE2SpectrumPlan& plan, const GridDens
     for (std::size_t k = 0; k < node_count_; ++k) arguments[k] = r_axis.value(j) * plan.node(k);
     const BesselTable bessel(band_limit_, arguments);
     for (std::size_t n = 0; n < orders; ++n) {
-      double* row = weighted_bessel_.data() + (n * radius_count_ + j) * node_count_;
+      double* row = weighted_bessel_.data() + (j * orders + n) * node_count_;
       for (std::size_t k = 0; k < node_count_; ++k) row[k] = mu[k] * bessel.at(k, static_cast<int>(n));
     }
   });
 
-  const std::size_t phi_count = phi_axis.count;
-  const std::size_t terms = 2 * orders - 1;
-  angular_.assign(terms * phi_count, 0.0);
-  for (std::size_t l = 0; l < phi_count; ++l) {
-    const double phi = phi_axis.value(l);
-    angular_[l] = 1.0 / (2 * pi);
-    for (int n = 1; n <= band_limit_; ++n) {
-      angular_[static_cast<std::size_t>(n) * phi_count + l] = 2.0 * std::cos(n * phi) / (2 * pi);
-      angular_[static_cast<std::size_t>(band_limit_ + n) * phi_count + l] = 2.0 * std::sin(n * phi) / (2 * pi);
+  plan_angular_symmetry(phi_axis);
+}
+
+void SE2PolarSynthesis::plan_angular_symmetry(const Axis& phi_axis) {
+  const std::size_t count = phi_axis.count;
+  const double h = phi_axis.step;
+  // Symmetric grids: a full circle of 4Q angles starting at 0 or at half a step (q = 2 start / h
+  // = 0 or 1), so that -phi_l and phi_l + pi are grid angles too. Others get no symmetry.
+  const bool full_circle = std::abs(static_cast<double>(count) * h - 2 * pi) <= 1e-12 * 2 * pi;
+  const double q = 2.0 * phi_axis.start / h;
+  symmetry_offset_ = std::abs(q) <= 1e-9 ? 0 : 1;
+  symmetric_ = full_circle && count % 4 == 0 && (std::abs(q) <= 1e-9 || std::abs(q - 1.0) <= 1e-9);
+  representative_count_ = symmetric_ ? count / 4 + (symmetry_offset_ == 0 ? 1 : 0) : count;
+
+  // Basis rows grouped: cos even n, cos odd n, sin even n, sin odd n.
+  basis_terms_.clear();
+  std::vector<std::pair<int, bool>> rows;  // (n, is_sine)
+  for (int group = 0; group < 4; ++group) {
+    group_begin_[group] = rows.size();
+    const bool sine = group >= 2, odd = group % 2 == 1;
+    for (int n = sine ? 1 : 0; n <= band_limit_; ++n)
+      if ((n % 2 == 1) == odd) {
+        rows.emplace_back(n, sine);
+        basis_terms_.push_back(sine ? static_cast<std::size_t>(band_limit_ + n) : static_cast<std::size_t>(n));
+      }
+  }
+  group_begin_[4] = rows.size();
+  angular_.assign(rows.size() * representative_count_, 0.0);
+  for (std::size_t b = 0; b < rows.size(); ++b) {
+    const auto [n, sine] = rows[b];
+    for (std::size_t i = 0; i < representative_count_; ++i) {
+      const double phi = phi_axis.value(i);
+      const double value = n == 0 ? 1.0 : 2.0 * (sine ? std::sin(n * phi) : std::cos(n * phi));
+      angular_[b * representative_count_ + i] = value / (2 * pi);
     }
   }
 }
 
 GridDensity SE2PolarSynthesis::execute(const Eigen::MatrixXcd& position_row) const {
+  GridDensity out = template_;
+  out.values.resize(out.size());
+  execute(position_row, out);
+  return out;
+}
+
+void SE2PolarSynthesis::execute(const Eigen::MatrixXcd& position_row, GridDensity& out) const {
   if (position_row.rows() != static_cast<Eigen::Index>(node_count_) ||
       position_row.cols() != 2 * band_limit_ + 1)
     throw InvalidInput("position_row", "shape does not match the synthesis plan");
+  if (out.kind != template_.kind || out.axes != template_.axes || out.values.size() != out.size())
+    throw InvalidInput("out", "must be a density on this plan's polar grid, with its values allocated");
   const std::size_t orders = static_cast<std::size_t>(band_limit_) + 1;
   const std::size_t terms = 2 * orders - 1;
   const std::size_t phi_count = template_.axes[1].count;
+  const std::size_t reps = representative_count_;
   // f^_0n(p_k) for n = 0..M, order-major, split into real and imaginary parts.
   std::vector<double> row_re(orders * node_count_), row_im(orders * node_count_);
   for (std::size_t n = 0; n < orders; ++n)
@@ -98,26 +134,65 @@ GridDensity SE2PolarSynthesis::execute(const Eigen::MatrixXcd& position_row) con
       row_re[n * node_count_ + k] = v.real();
       row_im[n * node_count_ + k] = v.imag();
     }
-  GridDensity out = template_;
-  out.values.resize(out.size());
-  std::vector<double> coefficients(radius_count_ * terms);
+  // Coefficients i^(-n) (-1)^n, in the order of the angular basis rows.
+  std::vector<cd> order_factor(orders);
+  for (std::size_t n = 0; n < orders; ++n)
+    order_factor[n] = i_power(-static_cast<int>(n)) * parity(static_cast<int>(n));
+
   // a_n(r_j) = i^(-n) (-1)^n sum_k mu_k f^_0n(p_k) J_n(p_k r_j)   (J_{-n} = (-1)^n J_n), then
-  // p(r_j, .) = [Re a_0, Re a_1..a_M, Im a_1..a_M] times the angular rows.
-  detail::parallel_for(radius_count_, threads_, [&](std::size_t j) {
-    double* c = coefficients.data() + j * terms;
-    for (std::size_t n = 0; n < orders; ++n) {
-      double re = 0.0, im = 0.0;
-      detail::dot2(weighted_bessel_.data() + (n * radius_count_ + j) * node_count_,
-                   row_re.data() + n * node_count_, row_im.data() + n * node_count_, node_count_, re, im);
-      const cd a = i_power(-static_cast<int>(n)) * parity(static_cast<int>(n)) * cd(re, im);
-      c[n] = a.real();
-      if (n > 0) c[static_cast<std::size_t>(band_limit_) + n] = a.imag();
+  // p(r_j, .) = [Re a_0, Re a_1..a_M, Im a_1..a_M] times the angular rows. Blocks of radii share
+  // one small scratch (a per-call buffer for all radii would be megabytes of fresh pages).
+  constexpr std::size_t kRadiusBlock = 8;
+  const std::size_t blocks = (radius_count_ + kRadiusBlock - 1) / kRadiusBlock;
+  detail::parallel_for(blocks, threads_, [&](std::size_t block) {
+    std::vector<double> scratch(2 * orders + 2 * terms + 4 * reps);
+    double* re = scratch.data();
+    double* im = re + orders;
+    double* c = im + orders;
+    double* group_coefficients = c + terms;
+    double* partial = group_coefficients + terms;
+    const std::size_t j_end = std::min(radius_count_, (block + 1) * kRadiusBlock);
+    for (std::size_t j = block * kRadiusBlock; j < j_end; ++j) {
+      detail::dot2_rows(weighted_bessel_.data() + j * orders * node_count_, row_re.data(), row_im.data(),
+                        orders, node_count_, re, im);
+      for (std::size_t n = 0; n < orders; ++n) {
+        const cd a = order_factor[n] * cd(re[n], im[n]);
+        c[n] = a.real();
+        if (n > 0) c[static_cast<std::size_t>(band_limit_) + n] = a.imag();
+      }
+      // Partial sums over the four groups at the representative angles, then every image with
+      // its signs: the mirror phi -> -phi flips the sines, the half turn the odd orders.
+      for (std::size_t b = 0; b < terms; ++b) group_coefficients[b] = c[basis_terms_[b]];
+      for (int g = 0; g < 4; ++g)
+        detail::combine_rows(group_coefficients + group_begin_[g], group_begin_[g + 1] - group_begin_[g],
+                             angular_.data() + group_begin_[g] * reps, reps, reps,
+                             partial + static_cast<std::size_t>(g) * reps);
+      double* values = out.values.data() + j * phi_count;
+      const double* cos_even = partial;
+      const double* cos_odd = partial + reps;
+      const double* sin_even = partial + 2 * reps;
+      const double* sin_odd = partial + 3 * reps;
+      if (!symmetric_) {
+        for (std::size_t i = 0; i < reps; ++i)
+          values[i] = (cos_even[i] + cos_odd[i]) + (sin_even[i] + sin_odd[i]);
+        continue;
+      }
+      // phi_i for i < reps, then its images: -phi_i at L - q - i (mod L), phi_i + pi at L/2 + i
+      // and pi - phi_i at L/2 - q - i. Where two coincide (q = 0: i = 0 and i = L/4) the exact
+      // image (identity or half turn) is written last.
+      const std::size_t half = phi_count / 2, q = symmetry_offset_;
+      for (std::size_t i = 0; i < reps; ++i) {
+        const double even = cos_even[i], odd = cos_odd[i], se = sin_even[i], so = sin_odd[i];
+        const std::size_t mirror = q + i == 0 ? 0 : phi_count - q - i;
+        values[half - q - i] = (even - odd) - (se - so);
+        values[mirror] = (even + odd) - (se + so);
+        values[half + i] = (even - odd) + (se - so);
+        values[i] = (even + odd) + (se + so);
+      }
     }
-    detail::combine_rows(c, terms, angular_.data(), phi_count, phi_count, out.values.data() + j * phi_count);
   });
   out.method = "fourier";
   out.sampling = "point values";
-  return out;
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -36,46 +36,56 @@ inline double lane_sum(v4d v) { return (v[0] + v[1]) + (v[2] + v[3]); }
 }  // namespace
 
 KINERR_MULTIVERSION
-void dot2(const double* row, const double* a, const double* b, std::size_t count, double& out_a,
-          double& out_b) {
-  // Four independent accumulators per product hide the add latency.
-  v4d sa0{}, sa1{}, sb0{}, sb1{};
-  std::size_t k = 0;
-  for (; k + 8 <= count; k += 8) {
-    const v4d r0 = load(row + k), r1 = load(row + k + 4);
-    sa0 += r0 * load(a + k);
-    sa1 += r1 * load(a + k + 4);
-    sb0 += r0 * load(b + k);
-    sb1 += r1 * load(b + k + 4);
+void dot2_rows(const double* rows, const double* a, const double* b, std::size_t row_count,
+               std::size_t count, double* out_a, double* out_b) {
+  for (std::size_t n = 0; n < row_count; ++n) {
+    const double* row = rows + n * count;
+    const double* an = a + n * count;
+    const double* bn = b + n * count;
+    // Four accumulators per product: eight independent chains cover the FMA latency.
+    v4d sa0{}, sa1{}, sa2{}, sa3{}, sb0{}, sb1{}, sb2{}, sb3{};
+    std::size_t k = 0;
+    for (; k + 16 <= count; k += 16) {
+      const v4d r0 = load(row + k), r1 = load(row + k + 4), r2 = load(row + k + 8),
+                r3 = load(row + k + 12);
+      sa0 += r0 * load(an + k);
+      sa1 += r1 * load(an + k + 4);
+      sa2 += r2 * load(an + k + 8);
+      sa3 += r3 * load(an + k + 12);
+      sb0 += r0 * load(bn + k);
+      sb1 += r1 * load(bn + k + 4);
+      sb2 += r2 * load(bn + k + 8);
+      sb3 += r3 * load(bn + k + 12);
+    }
+    for (; k + 4 <= count; k += 4) {
+      const v4d r0 = load(row + k);
+      sa0 += r0 * load(an + k);
+      sb0 += r0 * load(bn + k);
+    }
+    double tail_a = 0.0, tail_b = 0.0;
+    for (; k < count; ++k) {
+      tail_a += row[k] * an[k];
+      tail_b += row[k] * bn[k];
+    }
+    out_a[n] = lane_sum((sa0 + sa1) + (sa2 + sa3)) + tail_a;
+    out_b[n] = lane_sum((sb0 + sb1) + (sb2 + sb3)) + tail_b;
   }
-  double tail_a = 0.0, tail_b = 0.0;
-  for (; k < count; ++k) {
-    tail_a += row[k] * a[k];
-    tail_b += row[k] * b[k];
-  }
-  out_a = lane_sum(sa0 + sa1) + tail_a;
-  out_b = lane_sum(sb0 + sb1) + tail_b;
 }
 
 KINERR_MULTIVERSION
 void combine_rows(const double* coefficients, std::size_t terms, const double* basis,
                   std::size_t stride, std::size_t count, double* out) {
-  // Sixteen outputs at a time in registers, one broadcast coefficient per basis row.
+  // 32 outputs at a time in eight registers (eight independent chains), one broadcast
+  // coefficient per basis row.
   std::size_t l = 0;
-  for (; l + 16 <= count; l += 16) {
-    v4d o0{}, o1{}, o2{}, o3{};
+  for (; l + 32 <= count; l += 32) {
+    v4d o[8] = {};
     for (std::size_t c = 0; c < terms; ++c) {
       const double* row = basis + c * stride + l;
       const v4d w = v4d{} + coefficients[c];
-      o0 += w * load(row);
-      o1 += w * load(row + 4);
-      o2 += w * load(row + 8);
-      o3 += w * load(row + 12);
+      for (int q = 0; q < 8; ++q) o[q] += w * load(row + 4 * q);
     }
-    store(out + l, o0);
-    store(out + l + 4, o1);
-    store(out + l + 8, o2);
-    store(out + l + 12, o3);
+    for (int q = 0; q < 8; ++q) store(out + l + 4 * q, o[q]);
   }
   for (; l + 4 <= count; l += 4) {
     v4d o{};

@@ -12,9 +12,10 @@
 
 namespace kinerr::detail {
 
-/// (sum_k row[k] a[k], sum_k row[k] b[k]) for k < count: two dot products sharing one row.
-void dot2(const double* row, const double* a, const double* b, std::size_t count, double& out_a,
-          double& out_b);
+/// For each row n < row_count: out_a[n] = sum_k rows[n count + k] a[n count + k] and out_b[n]
+/// likewise with b, k < count (two dot products sharing one row, row after row).
+void dot2_rows(const double* rows, const double* a, const double* b, std::size_t row_count,
+               std::size_t count, double* out_a, double* out_b);
 
 /// out[l] = sum_c coefficients[c] basis[c * stride + l] for l < count, c < terms.
 void combine_rows(const double* coefficients, std::size_t terms, const double* basis,

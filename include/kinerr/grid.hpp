@@ -22,6 +22,7 @@ struct Axis {
   /// @throws InvalidInput (naming `name`) if count == 0, step <= 0 or values are not finite.
   void validate() const;
   nlohmann::json to_json() const;
+  bool operator==(const Axis&) const = default;
 };
 
 /// What a grid's values are densities with respect to; fixes the cell measure used by

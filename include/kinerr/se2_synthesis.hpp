@@ -11,6 +11,7 @@
 // Real densities have conj(f^_0n) = (-1)^n f^_{0,-n}, so only n >= 0 is summed and the result is
 // real by construction.
 #include <complex>
+#include <cstddef>
 #include <span>
 #include <vector>
 
@@ -23,8 +24,8 @@ namespace kinerr {
 
 /// Plan for the position marginal on a polar grid (r_j, phi_l): the table mu_k J_n(p_k r_j) and
 /// the angular synthesis matrix are built once; execute() is, per radius, M + 1 weighted sums over
-/// the nodes and one combination of the angular rows. The table is node-major per order and
-/// radius ([n][j][k]) so that every sum streams one contiguous row. Radii are spread over
+/// the nodes and one combination of the angular rows. The table is laid out [j][n][k] (nodes
+/// innermost, then orders) so that each radius streams one contiguous block. Radii are spread over
 /// plan.threads() threads (each radius by one thread: the values do not depend on the count).
 class SE2PolarSynthesis {
  public:
@@ -34,16 +35,32 @@ class SE2PolarSynthesis {
   /// p(r_j, phi_l) from the position row (SE2SpectrumPlan::position_row).
   /// @throws InvalidInput if the row does not match the plan's shape.
   GridDensity execute(const Eigen::MatrixXcd& position_row) const;
+  /// The same into `out`, a density on this plan's grid from an earlier execute(): a design loop
+  /// reuses its values instead of allocating them every call.
+  /// @throws InvalidInput if the row does not match the plan or `out` is not on its grid.
+  void execute(const Eigen::MatrixXcd& position_row, GridDensity& out) const;
 
  private:
+  void plan_angular_symmetry(const Axis& phi_axis);
+
   GridDensity template_;
   int band_limit_;
   std::size_t node_count_;
   std::size_t radius_count_;
   int threads_ = 1;
-  std::vector<double> weighted_bessel_;  // mu_k J_n(p_k r_j) at ((n * radii) + j) * nodes + k
-  // (2M+1) x phi_count, row-major: rows [1; 2 cos n phi; 2 sin n phi]/2pi.
-  std::vector<double> angular_;
+  // mu_k J_n(p_k r_j) at (j * (M + 1) + n) * nodes + k; every entry is written by the constructor.
+  std::vector<double, detail::DefaultInitAllocator<double>> weighted_bessel_;
+  // The angular rows [1; 2 cos n phi; 2 sin n phi]/2pi at representative angles only: a full
+  // circle of 4Q equispaced angles from 0 (or half a step) is symmetric under phi -> -phi and
+  // phi -> phi + pi, which fix cos n phi and sin n phi up to the signs -1 and (-1)^n, so a
+  // quarter of the angles is synthesised from four partial sums (cos/sin, even/odd n) and the
+  // other three quarters follow with signs.
+  bool symmetric_ = false;
+  std::size_t symmetry_offset_ = 0;   // q: the mirror image of angle i is -q - i (mod L)
+  std::size_t representative_count_ = 0;
+  std::vector<double> angular_;       // basis row b at representative i: angular_[b * count + i]
+  std::vector<std::size_t> basis_terms_;  // coefficient index ([Re a_0..a_M, Im a_1..a_M]) of row b
+  std::size_t group_begin_[5] = {};       // rows of the groups cos-even, cos-odd, sin-even, sin-odd
 };
 
 /// Complex radial functions a_c(r) = sum_k mu_k C(k, c) J_{o_c}(p_k r), one per column c of a
