@@ -432,6 +432,57 @@ TEST(PositionDensity, PolarSynthesisMatchesCartesian) {
   RecordProperty("polar_vs_interpolated_over_peak", sci(worst_interpolated / peak));
 }
 
+/// The polar synthesis uses the circle's mirror and half-turn symmetry when the angles allow it
+/// (a full circle of 4Q angles from 0 or from half a step) and plain rows otherwise: every case
+/// against the direct sum at the grid's own angles.
+struct PhiAxisCase {
+  const char* name;
+  std::size_t count;
+  double start_in_steps;  // start = this * step
+};
+
+class PolarAngles : public ::testing::TestWithParam<PhiAxisCase> {};
+
+TEST_P(PolarAngles, MatchDirectSumAtEveryAngle) {
+  const PhiAxisCase c = GetParam();
+  const auto factors = kinerr::factorize(kinerr::paper_chain(0.1));
+  const SE2SpectrumPlan plan(kAccurateBand, accurate_rule());
+  const Eigen::MatrixXcd row = plan.position_row(factors);
+  const SE2PositionDensity density(plan, row, 4.0);
+  GridDensity grid = kinerr::make_polar_grid(0.05, 0.25, 14, c.count, "m");
+  grid.axes[1].start = c.start_in_steps * grid.axes[1].step;
+  const kinerr::SE2PolarSynthesis synthesis(plan, grid);
+  const GridDensity polar = synthesis.execute(row);
+  const auto& r_axis = polar.axes[0];
+  const auto& phi_axis = polar.axes[1];
+  double peak = 0.0, worst = 0.0;
+  for (double v : polar.values) peak = std::max(peak, v);
+  for (std::size_t j = 0; j < r_axis.count; ++j)
+    for (std::size_t l = 0; l < phi_axis.count; ++l) {
+      const double r = r_axis.value(j), phi = phi_axis.value(l);
+      worst = std::max(worst, std::abs(polar.values[j * phi_axis.count + l] -
+                                       density.direct(r * std::cos(phi), r * std::sin(phi))));
+    }
+  EXPECT_LE(worst, kDirectPathTol * peak) << c.name;
+  // Into a reused output: the same values; an output on another grid is refused.
+  GridDensity reused = polar;
+  std::fill(reused.values.begin(), reused.values.end(), -1.0);
+  synthesis.execute(row, reused);
+  EXPECT_EQ(reused.values, polar.values);
+  GridDensity other = kinerr::make_polar_grid(0.05, 0.25, 14, c.count + 1, "m");
+  EXPECT_THROW(synthesis.execute(row, other), kinerr::InvalidInput);
+  RecordProperty("polar_vs_direct_over_peak", sci(worst / peak));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Symmetries, PolarAngles,
+    ::testing::Values(PhiAxisCase{"mirror_and_half_turn_from_0", 360, 0.0},
+                      PhiAxisCase{"mirror_and_half_turn_from_half_step", 36, 0.5},
+                      PhiAxisCase{"four_angles", 4, 0.0}, PhiAxisCase{"count_2_mod_4", 38, 0.0},
+                      PhiAxisCase{"odd_count", 37, 0.0}, PhiAxisCase{"shifted_start", 40, 0.3},
+                      PhiAxisCase{"one_angle", 1, 0.0}),
+    [](const auto& info) { return std::string(info.param.name); });
+
 TEST(PositionDensity, RejectsBadInput) {
   const auto factors = kinerr::factorize(kinerr::paper_chain(0.1));
   const SE2SpectrumPlan plan(4, RadialQuadrature::gauss_legendre(10.0, 2, 4));
