@@ -23,15 +23,18 @@ namespace {
 
 using v4d = double __attribute__((vector_size(32)));
 
-inline v4d load(const double* p) {
-  v4d v;
-  std::memcpy(&v, p, sizeof v);  // unaligned load
-  return v;
-}
+// An unaligned 4-wide load as an expression. A function returning v4d would be a call with an
+// AVX-sized return value in the baseline version, which clang rejects (GCC only warns).
+#define KINERR_LOAD4(p)                              \
+  __extension__({                                    \
+    v4d loaded_;                                     \
+    __builtin_memcpy(&loaded_, (p), sizeof loaded_); \
+    loaded_;                                         \
+  })
 
-inline void store(double* p, v4d v) { std::memcpy(p, &v, sizeof v); }
+inline void store(double* p, const v4d& v) { std::memcpy(p, &v, sizeof v); }
 
-inline double lane_sum(v4d v) { return (v[0] + v[1]) + (v[2] + v[3]); }
+inline double lane_sum(const v4d& v) { return (v[0] + v[1]) + (v[2] + v[3]); }
 
 }  // namespace
 
@@ -46,21 +49,21 @@ void dot2_rows(const double* rows, const double* a, const double* b, std::size_t
     v4d sa0{}, sa1{}, sa2{}, sa3{}, sb0{}, sb1{}, sb2{}, sb3{};
     std::size_t k = 0;
     for (; k + 16 <= count; k += 16) {
-      const v4d r0 = load(row + k), r1 = load(row + k + 4), r2 = load(row + k + 8),
-                r3 = load(row + k + 12);
-      sa0 += r0 * load(an + k);
-      sa1 += r1 * load(an + k + 4);
-      sa2 += r2 * load(an + k + 8);
-      sa3 += r3 * load(an + k + 12);
-      sb0 += r0 * load(bn + k);
-      sb1 += r1 * load(bn + k + 4);
-      sb2 += r2 * load(bn + k + 8);
-      sb3 += r3 * load(bn + k + 12);
+      const v4d r0 = KINERR_LOAD4(row + k), r1 = KINERR_LOAD4(row + k + 4),
+                r2 = KINERR_LOAD4(row + k + 8), r3 = KINERR_LOAD4(row + k + 12);
+      sa0 += r0 * KINERR_LOAD4(an + k);
+      sa1 += r1 * KINERR_LOAD4(an + k + 4);
+      sa2 += r2 * KINERR_LOAD4(an + k + 8);
+      sa3 += r3 * KINERR_LOAD4(an + k + 12);
+      sb0 += r0 * KINERR_LOAD4(bn + k);
+      sb1 += r1 * KINERR_LOAD4(bn + k + 4);
+      sb2 += r2 * KINERR_LOAD4(bn + k + 8);
+      sb3 += r3 * KINERR_LOAD4(bn + k + 12);
     }
     for (; k + 4 <= count; k += 4) {
-      const v4d r0 = load(row + k);
-      sa0 += r0 * load(an + k);
-      sb0 += r0 * load(bn + k);
+      const v4d r0 = KINERR_LOAD4(row + k);
+      sa0 += r0 * KINERR_LOAD4(an + k);
+      sb0 += r0 * KINERR_LOAD4(bn + k);
     }
     double tail_a = 0.0, tail_b = 0.0;
     for (; k < count; ++k) {
@@ -83,14 +86,14 @@ void combine_rows(const double* coefficients, std::size_t terms, const double* b
     for (std::size_t c = 0; c < terms; ++c) {
       const double* row = basis + c * stride + l;
       const v4d w = v4d{} + coefficients[c];
-      for (int q = 0; q < 8; ++q) o[q] += w * load(row + 4 * q);
+      for (int q = 0; q < 8; ++q) o[q] += w * KINERR_LOAD4(row + 4 * q);
     }
     for (int q = 0; q < 8; ++q) store(out + l + 4 * q, o[q]);
   }
   for (; l + 4 <= count; l += 4) {
     v4d o{};
     for (std::size_t c = 0; c < terms; ++c)
-      o += (v4d{} + coefficients[c]) * load(basis + c * stride + l);
+      o += (v4d{} + coefficients[c]) * KINERR_LOAD4(basis + c * stride + l);
     store(out + l, o);
   }
   for (; l < count; ++l) {
@@ -129,11 +132,11 @@ void banded_toeplitz(const double* re, const double* im, const std::vector<char>
         v4d ar[kOutputs] = {}, ai[kOutputs] = {};
         for (auto it = begin; it != end; ++it) {
           const int c = *it;
-          const v4d vr = load(re + static_cast<std::size_t>(c) * nodes + k);
-          const v4d vi = load(im + static_cast<std::size_t>(c) * nodes + k);
+          const v4d vr = KINERR_LOAD4(re + static_cast<std::size_t>(c) * nodes + k);
+          const v4d vi = KINERR_LOAD4(im + static_cast<std::size_t>(c) * nodes + k);
           const double* const* j = jcol.data() + (c - c0 + offset);  // j[-q]: order c - c0 - q
           for (int q = 0; q < kOutputs; ++q) {
-            const v4d jq = load(j[-q] + k);
+            const v4d jq = KINERR_LOAD4(j[-q] + k);
             ar[q] += vr * jq;
             ai[q] += vi * jq;
           }
