@@ -5,13 +5,15 @@
 // (current x ratio). docs/resources.md records a measurement; the library's constants are the
 // measured ones times a safety factor.
 //
-//   build/bench/kinerr_calibrate_resources
+//   build/bench/kinerr_calibrate_resources                 the calibration cases
+//   build/bench/kinerr_calibrate_resources examples/*.yaml  estimate against a run, per method
 #include <algorithm>
 #include <cstdio>
 #include <functional>
 #include <string>
 #include <vector>
 
+#include "kinerr/config.hpp"
 #include "kinerr/joint_error.hpp"
 #include "kinerr/resources.hpp"
 #include "kinerr/run.hpp"
@@ -63,9 +65,25 @@ void measure(const Case& c) {
       std::printf("    %-28s %9.4f s  %s\n", t.field.c_str(), t.seconds, t.what.c_str());
 }
 
+/// Runs a configuration file once and prints each method's estimate beside its measured time.
+void compare_file(const char* path) {
+  const RunConfig config = load_run_config(path);
+  const RunEstimate estimate = estimate_run(config);
+  const RunResult result = execute_run(config);
+  std::printf("%s (%d threads): estimated peak %s\n", path, estimate.threads,
+              format_bytes(estimate.peak_bytes).c_str());
+  for (const auto& [method, seconds] : result.seconds)
+    std::printf("  %-22s estimate %9.3f s  measured %9.3f s\n", method.c_str(),
+                estimate.method_seconds(method), seconds);
+}
+
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  if (argc > 1) {  // kinerr_calibrate_resources CONFIG.yaml...: estimates against one run of each
+    for (int i = 1; i < argc; ++i) compare_file(argv[i]);
+    return 0;
+  }
   std::vector<Case> cases;
   {
     Case c{"paper polar 200x360, M=10, 300 p", "fourier", "bessel_value, synthesis_madd",

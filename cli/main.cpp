@@ -7,7 +7,6 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <map>
 #include <sstream>
 
 #include "kinerr/config.hpp"
@@ -194,15 +193,12 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "Run a configuration file (YAML)");
   run->add_option("config", config_path, "configuration file")->required();
   run->add_option("--out", out_dir, "output directory")->capture_default_str();
-  const std::map<std::string, kinerr_cli::ProgressMode> progress_modes{
-      {"auto", kinerr_cli::ProgressMode::automatic},
-      {"always", kinerr_cli::ProgressMode::always},
-      {"never", kinerr_cli::ProgressMode::never}};
+  std::string progress_mode = "auto";
   for (CLI::App* sub : {paper, run}) {
-    sub->add_option("--progress", flags.progress,
+    sub->add_option("--progress", progress_mode,
                     "progress bars on stderr: auto (for tasks estimated or running beyond 2 s), always, never")
-        ->transform(CLI::CheckedTransformer(progress_modes, CLI::ignore_case))
-        ->default_str("auto");
+        ->check(CLI::IsMember({"auto", "always", "never"}))
+        ->capture_default_str();
     sub->add_option("--max-memory-gb", flags.max_memory_gb,
                     "refuse runs estimated to need more memory (default: limits.max_memory_gb, else half the "
                     "physical memory)")
@@ -225,6 +221,9 @@ int main(int argc, char** argv) {
     std::cerr << "kinerr: " << one_line(e.what()) << " (kinerr --help lists the commands and options)\n";
     return kExitBadInput;
   }
+  flags.progress = progress_mode == "always"  ? kinerr_cli::ProgressMode::always
+                   : progress_mode == "never" ? kinerr_cli::ProgressMode::never
+                                              : kinerr_cli::ProgressMode::automatic;
   try {
     if (*paper) {
       prepare_output_directory(out_dir);

@@ -15,6 +15,8 @@
 #include "kinerr/config.hpp"
 #include "kinerr/errors.hpp"
 #include "kinerr/grid.hpp"
+#include "kinerr/joint_error.hpp"
+#include "kinerr/se2_queries.hpp"
 #include "kinerr/se2_resolution.hpp"
 #include "kinerr/se2_sampling.hpp"
 #include "kinerr/se2_spectrum.hpp"
@@ -155,7 +157,17 @@ class Estimator {
     estimate_.threads = config.threads > 0 ? config.threads : static_cast<int>(hardware);
     speedup_ = 1.0 + k_.parallel_efficiency * (estimate_.threads - 1);
     factors_ = factorize(config.chain);
+    // Monte Carlo draws wrapped-normal joints directly, every other random factor through its
+    // model's sample().
+    int normal = 0;
+    for (const SE2Link& link : config.chain.links)
+      normal += dynamic_cast<const WrappedNormal*>(link.joint_error.get()) ? 1 : 0;
+    // fourier.frame: tool multiplies the error factors in the nominal tool frame.
+    spectrum_factors_ = config.fourier && config.fourier_spec.frame == "tool"
+                            ? tool_frame_model(config.chain).factors
+                            : factors_;
     for (const auto& f : factors_) random_ += f->deterministic() ? 0 : 1;
+    general_random_ = random_ - std::min(random_, normal);
   }
 
   RunEstimate run() {
@@ -249,7 +261,7 @@ class Estimator {
         res_what + ", Bessel tables for " + count_text(tables) + " link lengths",
         tables * nodes * (6.0 * band + 2.0) * kDoubleBytes, false,
         tables * nodes * (2.0 * band + 1.0) * k_.bessel_value);
-    const auto [row_madds, full_madds] = spectrum_madds(factors_, band, p_max);
+    const auto [row_madds, full_madds] = spectrum_madds(spectrum_factors_, band, p_max);
     const std::string links =
         count_text(static_cast<double>(config_.chain.links.size())) + " links";
     bool position = false;
@@ -258,7 +270,7 @@ class Estimator {
       add("fourier", band_field, "the spectrum row (" + res_what + ", " + links + ")",
           4.0 * nodes * d * kComplexBytes, false, parallel(nodes * row_madds * k_.row_madd));
     }
-    if (config_.queries) queries(band, nodes, row_madds);
+    if (config_.queries) queries(band, nodes, row_madds, p_max, reach);
     for (const GridInfo& g : grids_) {
       const std::string field = "grids." + g.name;
       if (g.name == "orientation") continue;  // d coefficients and one sum per point
@@ -304,20 +316,33 @@ class Estimator {
     results("fourier");
   }
 
-  void queries(int band, double nodes, double row_madds) {
+  /// answer_queries(): about five spectrum rows (about the target, the model, the moments), one
+  /// per orientation frequency for the joint queries (up to M in the base frame; in the tool frame
+  /// until the terms fade, kToolFrequencies assumed of at most max_frequencies), and two position
+  /// densities on the highest-density grid.
+  void queries(int band, double nodes, double row_madds, double p_max, double reach) {
+    constexpr double kRows = 5.0, kToolFrequencies = 512.0;
     const QuerySpec& q = *config_.queries;
     const double hdr = static_cast<double>(q.hdr_grid_count);
     const double m1 = band + 1.0;
+    const double row_seconds = parallel(nodes * row_madds * k_.row_madd);
+    const double table_rows = std::ceil(2.0 * reach * 2.0 * p_max) + 19.0;
     add("fourier_queries", "queries.hdr_grid",
         count_text(hdr) + " x " + count_text(hdr) + " highest-density points",
-        3.0 * hdr * hdr * kDoubleBytes, false,
-        hdr * hdr * (k_.query_point + 16.0 * m1 * k_.synthesis_madd));
-    const double joint = static_cast<double>(q.eps.size() * q.delta.size());
-    if (joint > 0)  // each joint query sums twisted transforms, typically a few hundred frequencies
-      add("fourier_queries", "queries.delta", count_text(joint) + " joint queries",
-          nodes * (2.0 * band + 1) * kComplexBytes, false,
-          parallel(joint * 256.0 * nodes * row_madds / std::max(2.0 * band + 1.0, 1.0) *
-                   k_.row_madd));
+        3.0 * hdr * hdr * kDoubleBytes + (table_rows + nodes) * m1 * kComplexBytes, false,
+        kRows * row_seconds +
+            2.0 * parallel(table_rows * nodes * m1 * (k_.bessel_value + k_.synthesis_madd)) +
+            2.0 * hdr * hdr * (k_.query_point + 16.0 * m1 * k_.synthesis_madd));
+    if (!q.delta.empty() && !q.eps.empty()) {
+      const double frequencies =
+          config_.fourier_spec.frame == "tool"
+              ? std::min(kToolFrequencies, static_cast<double>(q.max_frequencies))
+              : m1;
+      add("fourier_queries", "queries.delta",
+          "joint queries: " + count_text(frequencies) + " twisted spectrum rows (M = " +
+              std::to_string(band) + ", " + count_text(nodes) + " p nodes)",
+          2.0 * nodes * (2.0 * band + 1) * kComplexBytes, false, frequencies * row_seconds);
+    }
   }
 
   void exact() {
@@ -356,7 +381,9 @@ class Estimator {
     const double threads = std::min(
         {static_cast<double>(estimate_.threads), blocks,
          std::max(1.0, std::floor(static_cast<double>(std::size_t{1} << 30) / per_thread))});
-    const double per_sample = random_ * k_.mc_factor + grids * k_.mc_sample;
+    const double factor_cost = random_ * k_.mc_factor + general_random_ * k_.mc_general_factor;
+    const double per_sample =
+        factor_cost + grids * k_.mc_sample + (config_.polar ? k_.mc_polar : 0.0);
     add("monte_carlo", "methods.monte_carlo.samples",
         count_text(samples) + " samples x " + std::to_string(random_) + " random factors",
         (threads + 1.0) * per_thread, false, parallel(samples * per_sample));
@@ -364,7 +391,14 @@ class Estimator {
     if (config_.queries && config_.fourier)
       add("monte_carlo_queries", "methods.monte_carlo.samples",
           count_text(samples) + " samples for the queries", 0.0, false,
-          parallel(samples * (random_ * k_.mc_factor + k_.mc_sample * 4.0)));
+          parallel(samples * (factor_cost + k_.mc_sample * 4.0 + answers() * k_.mc_query)));
+  }
+
+  /// Query answers the Monte Carlo check counts per sample.
+  double answers() const {
+    const QuerySpec& q = *config_.queries;
+    return static_cast<double>(q.eps.size() * (1 + q.delta.size()) + q.radius_probabilities.size() +
+                               q.hdr_probabilities.size());
   }
 
   void gaussian(const std::string& method) {
@@ -379,7 +413,8 @@ class Estimator {
   CostConstants k_;
   std::vector<GridInfo> grids_;
   std::vector<SE2FactorPtr> factors_;
-  int random_ = 0;
+  std::vector<SE2FactorPtr> spectrum_factors_;
+  int random_ = 0, general_random_ = 0;
   double speedup_ = 1.0;
   RunEstimate estimate_;
 };
@@ -522,11 +557,10 @@ void check_resources(const RunEstimate& estimate, const RunConfig& config) {
       if ((t.retained || t.method == heavy) && t.field == worst->first && t.what == description &&
           t.bytes > 0.0)
         ++copies;
-    if (copies > 1) description += " (" + std::to_string(copies) + " copies)";
-    throw ResourceLimit(worst->first + ": " + description + " need ~" +
-                        format_bytes(worst->second) + " (the whole run ~" +
-                        format_bytes(estimate.peak_bytes) + "), more than the limit " +
-                        format_bytes(max_bytes) +
+    description += copies > 1 ? " (" + std::to_string(copies) + " copies, ~" : " (~";
+    throw ResourceLimit(worst->first + ": " + description + format_bytes(worst->second) +
+                        ") make the run need ~" + format_bytes(estimate.peak_bytes) +
+                        ", more than the limit " + format_bytes(max_bytes) +
                         (limits.max_memory_bytes > 0.0 ? "" : " (half the physical memory)") +
                         "; raise it with limits.max_memory_gb or --max-memory-gb");
   }
@@ -535,9 +569,9 @@ void check_resources(const RunEstimate& estimate, const RunConfig& config) {
     for (const CostTerm& t : estimate.terms)
       if (!worst || t.seconds > worst->seconds) worst = &t;
     throw ResourceLimit(
-        worst->field + ": " + worst->what + " need ~" + format_seconds(worst->seconds) + " (" +
-        worst->method + ", " + std::to_string(estimate.threads) + " threads; the whole run ~" +
-        format_seconds(estimate.seconds) + "), more than the limit " +
+        worst->field + ": " + worst->what + " take ~" + format_seconds(worst->seconds) + " (" +
+        worst->method + ", " + std::to_string(estimate.threads) + " threads) of the run's ~" +
+        format_seconds(estimate.seconds) + ", more than the limit " +
         format_seconds(limits.max_seconds) + "; raise it with limits.max_seconds or --max-seconds");
   }
 }

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <string>
@@ -191,7 +192,7 @@ TEST(ResourceLimits, MemoryBeyondTheLimitNamesTheGrid) {  // R-memory
   ASSERT_GT(estimate.peak_bytes, 500e6);
   const std::string message = refusal(config);
   EXPECT_THAT(message, HasSubstr("grids.full: 400 x 400 x 180 values"));
-  EXPECT_THAT(message, HasSubstr("the whole run ~" + format_bytes(estimate.peak_bytes)));
+  EXPECT_THAT(message, HasSubstr("make the run need ~" + format_bytes(estimate.peak_bytes)));
   EXPECT_THAT(message, HasSubstr("more than the limit 500 MB"));
   EXPECT_THAT(message, HasSubstr("limits.max_memory_gb"));
   EXPECT_THROW(execute_run(config), ResourceLimit);
@@ -225,7 +226,7 @@ TEST(ResourceLimits, MonteCarloTimeBeyondTheLimit) {  // R-time
   ASSERT_GT(estimate.seconds, kDefaultMaxSeconds);
   const std::string message = refusal(config);
   EXPECT_THAT(message,
-              HasSubstr("methods.monte_carlo.samples: 5.5e+11 samples x 3 random factors need ~" +
+              HasSubstr("methods.monte_carlo.samples: 5.5e+11 samples x 3 random factors take ~" +
                         format_seconds(estimate.method_seconds("monte_carlo"))));
   EXPECT_THAT(message, HasSubstr("more than the limit 1 h"));
   EXPECT_THAT(message, HasSubstr("limits.max_seconds"));
@@ -238,7 +239,7 @@ TEST(ResourceLimits, BruteForceTimeBeyondTheLimit) {  // R-time
   config.brute_force->samples_per_factor = 2000;  // 8e9 poses
   config.limits.max_seconds = 60;
   EXPECT_THAT(refusal(config),
-              HasSubstr("methods.brute_force.samples_per_joint: 2000^3 = 8e+09 poses need ~"));
+              HasSubstr("methods.brute_force.samples_per_joint: 2000^3 = 8e+09 poses take ~"));
   EXPECT_THROW(execute_run(config), ResourceLimit);
 }
 
@@ -254,7 +255,7 @@ TEST(ResourceLimits, FourierTimeBeyondTheLimit) {  // R-time
   config.limits.max_seconds = 10;
   EXPECT_THAT(
       refusal(config),
-      HasSubstr("fourier.band_limit: the spectrum row (M = 400, 4000 p nodes, 200 links) need ~"));
+      HasSubstr("fourier.band_limit: the spectrum row (M = 400, 4000 p nodes, 200 links) take ~"));
 }
 
 TEST(ResourceLimits, MonteCarloSamplesBeyondTheFixedCap) {  // R-mc-samples
@@ -418,6 +419,30 @@ TEST(Progress, RunReportsEachMethodAndKeepsItsResult) {
     for (const auto& [name, density] : grids)
       EXPECT_EQ(density.values, reported.densities.at(method).at(name).values)
           << method << " " << name;
+}
+
+}  // namespace
+}  // namespace kinerr
+
+namespace kinerr {
+namespace {
+
+TEST(ResourceEstimate, ExamplesAndThePaperAreAccepted) {
+  // What kinerr ships must run under the default limits; print the estimates for the docs.
+  std::vector<std::pair<std::string, RunConfig>> configs{{"paper 0.1", paper_run_config(0.1)},
+                                                         {"paper 0.3", paper_run_config(0.3)}};
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::filesystem::path(KINERR_SOURCE_DIR) / "examples"))
+    if (entry.path().extension() == ".yaml")
+      configs.emplace_back(entry.path().filename().string(), load_run_config(entry.path()));
+  ASSERT_GT(configs.size(), 2u);
+  for (const auto& [name, config] : configs) {
+    const RunEstimate estimate = estimate_run(config);
+    std::printf("%-28s peak %-10s time %s\n", name.c_str(),
+                format_bytes(estimate.peak_bytes).c_str(),
+                format_seconds(estimate.seconds).c_str());
+    EXPECT_NO_THROW(check_resources(estimate, config)) << name;
+  }
 }
 
 }  // namespace

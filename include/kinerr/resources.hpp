@@ -38,21 +38,26 @@ std::uint64_t physical_memory_bytes();
 /// (docs/resources.md has the measurement) with a safety factor. The estimate of each method is
 /// a sum of operation counts times these.
 struct CostConstants {
-  double bessel_value = 7e-9;      ///< one J_n(x) of a table (recurrence), incl. storing it
-  double row_madd = 0.4e-9;        ///< one multiply-add of the spectrum row / full products
-  double synthesis_madd = 3.5e-9;  ///< one complex multiply-add of a radial table or synthesis
-  double grid_point = 0.2e-6;      ///< fixed cost of one synthesised point (trig, indexing)
-  double mc_factor = 45e-9;        ///< Monte Carlo: one random factor of one sample
-  double mc_sample = 40e-9;        ///< Monte Carlo: one sample binned on one grid
-  double bf_pose = 12e-9;          ///< brute force: one pose (odometer step, prefix product)
-  double bf_bin = 45e-9;           ///< brute force: binning one pose on one grid (sequential)
-  double exact_point = 180e-6;     ///< exact reference: one position or orientation point
-  double exact_full_point = 2e-6;  ///< exact reference: one (x, y, theta) point
-  double gaussian_point = 12e-6;   ///< Gaussian methods: one grid point
-  double query_point = 3e-6;       ///< queries: one point of the highest-density grid
-  double accurate_point = 1e-6;    ///< accurate Fourier path: one grid point
-  /// Parallel work on T threads takes 1 / (1 + parallel_efficiency (T - 1)) of its one-core time.
-  double parallel_efficiency = 0.5;
+  double bessel_value = 7e-9;         ///< one J_n(x) of a table (recurrence), incl. storing it
+  double row_madd = 0.4e-9;           ///< one multiply-add of the spectrum row / full products
+  double synthesis_madd = 3.5e-9;     ///< one complex multiply-add of a radial table or synthesis
+  double grid_point = 0.2e-6;         ///< fixed cost of one synthesised point (trig, indexing)
+  double mc_factor = 45e-9;           ///< Monte Carlo: one random factor of one sample
+  double mc_sample = 40e-9;           ///< Monte Carlo: one sample binned on one grid
+  double mc_polar = 40e-9;            ///< Monte Carlo: r and phi of one sample for a polar grid
+  double mc_general_factor = 100e-9;  ///< Monte Carlo: extra for a factor drawn through sample()
+  double mc_query = 20e-9;            ///< Monte Carlo query check: one answer of one sample
+  double bf_pose = 12e-9;             ///< brute force: one pose (odometer step, prefix product)
+  double bf_bin = 45e-9;              ///< brute force: binning one pose on one grid (sequential)
+  double exact_point = 180e-6;        ///< exact reference: one position or orientation point
+  double exact_full_point = 2e-6;     ///< exact reference: one (x, y, theta) point
+  double gaussian_point = 12e-6;      ///< Gaussian methods: one grid point
+  double query_point = 3e-6;          ///< queries: one point of the highest-density grid
+  double accurate_point = 1e-6;       ///< accurate Fourier path: one grid point
+  /// Parallel work on T threads takes 1 / (1 + parallel_efficiency (T - 1)) of its one-core time:
+  /// low, because the project machine is shared (two cores, several processes) and estimates should
+  /// err high.
+  double parallel_efficiency = 0.25;
 };
 
 /// One term of a run's cost: a method's use of memory and time because of one field.
@@ -88,9 +93,9 @@ RunEstimate estimate_run(const RunConfig& config, const Resolution* chosen = nul
 
 /// Refuses an estimate beyond the limits, and any grid, brute-force pose count or sample count
 /// beyond kinerr's fixed caps (kMaxGridValues, kMaxBruteForcePoses, kMaxMonteCarloSamples).
-/// The message names the field responsible, its estimate, the run's total and the limit, e.g.
-/// "grids.full: 4000 x 4000 x 720 values x 3 copies need ~276 GB (the run ~277 GB), more than
-/// the limit 12.3 GB (limits.max_memory_gb, --max-memory-gb)".
+/// The message names the field responsible, its share, the run's estimate and the limit, e.g.
+/// "grids.full: 400 x 400 x 180 values (2 copies, ~461 MB) make the run need ~691 MB, more than
+/// the limit 500 MB; raise it with limits.max_memory_gb or --max-memory-gb".
 /// @throws ResourceLimit.
 void check_resources(const RunEstimate& estimate, const RunConfig& config);
 

@@ -68,7 +68,7 @@ grids:
   orientation: {count: 36}
 YAML
 } > "$work/long-mc.yaml"
-expect_refusal long-mc "methods.monte_carlo.samples: 5e+11 samples x 3 random factors need ~" \
+expect_refusal long-mc "methods.monte_carlo.samples: 5e+11 samples x 3 random factors take ~" \
   "more than the limit 1 h" "limits.max_seconds"
 
 # R-limits-cli: the command line lowers a limit below a run the defaults accept ...
@@ -108,6 +108,7 @@ diff <(grep -v ' time ' "$work/stdout-always") <(grep -v ' time ' "$work/stdout-
   || fail "stdout differs with --progress always"
 "$kinerr" run "$work/mc.yaml" --out "$work/out-a" --progress sometimes > /dev/null 2> "$work/stderr"
 [ $? -eq 2 ] || fail "--progress sometimes accepted"
+grep -qF -- "--progress: sometimes not in {auto,always,never}" "$work/stderr" || fail "--progress message: $(cat "$work/stderr")"
 
 if [ "$failures" -ne 0 ]; then
   echo "$failures failure(s)"
