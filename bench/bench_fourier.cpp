@@ -66,6 +66,32 @@ void BM_PaperPolarMarginal_CachedPlan(benchmark::State& state) {
 }
 BENCHMARK(BM_PaperPolarMarginal_CachedPlan)->Unit(benchmark::kMicrosecond);
 
+/// The design loop writing into one output density (SE2PolarSynthesis::execute(row, out)).
+void BM_PaperPolarMarginal_CachedPlanReusedOutput(benchmark::State& state) {
+  const GridDensity grid = paper_polar_grid();
+  const SE2SpectrumPlan plan(kPaperBandLimit, paper_p_grid());
+  const SE2PolarSynthesis synthesis(plan, grid);
+  double sigma2 = 0.1;
+  GridDensity out = synthesis.execute(plan.position_row(factorize(paper_chain(sigma2, 3))));
+  for (auto _ : state) {
+    sigma2 = sigma2 < 0.3 ? sigma2 + 1e-3 : 0.1;
+    const auto factors = factorize(paper_chain(sigma2, 3));
+    synthesis.execute(plan.position_row(factors), out);
+    benchmark::DoNotOptimize(out.values.data());
+  }
+}
+BENCHMARK(BM_PaperPolarMarginal_CachedPlanReusedOutput)->Unit(benchmark::kMicrosecond);
+
+/// The synthesis alone (the position row fixed), and the row alone: where the cached time goes.
+void BM_PaperPolarSynthesisOnly(benchmark::State& state) {
+  const GridDensity grid = paper_polar_grid();
+  const SE2SpectrumPlan plan(kPaperBandLimit, paper_p_grid());
+  const SE2PolarSynthesis synthesis(plan, grid);
+  const Eigen::MatrixXcd row = plan.position_row(factorize(paper_chain(0.1, 3)));
+  for (auto _ : state) benchmark::DoNotOptimize(synthesis.execute(row));
+}
+BENCHMARK(BM_PaperPolarSynthesisOnly)->Unit(benchmark::kMicrosecond);
+
 /// Cartesian 160 x 160 grid over [-3.2, 3.2]^2 (radial table + interpolation), from scratch.
 void BM_PaperCartesianMarginal(benchmark::State& state) {
   const auto factors = factorize(paper_chain(0.1, 3));
