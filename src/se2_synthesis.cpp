@@ -178,17 +178,19 @@ void SE2PolarSynthesis::execute(const Eigen::MatrixXcd& position_row, GridDensit
         continue;
       }
       // phi_i for i < reps, then its images: -phi_i at L - q - i (mod L), phi_i + pi at L/2 + i
-      // and pi - phi_i at L/2 - q - i. Where two coincide (q = 0: i = 0 and i = L/4) the exact
-      // image (identity or half turn) is written last.
+      // and pi - phi_i at L/2 - q - i. The reversed images are written first: where two
+      // coincide (q = 0: i = 0 and i = L/4) the exact image (identity or half turn) wins.
       const std::size_t half = phi_count / 2, q = symmetry_offset_;
-      for (std::size_t i = 0; i < reps; ++i) {
-        const double even = cos_even[i], odd = cos_odd[i], se = sin_even[i], so = sin_odd[i];
-        const std::size_t mirror = q + i == 0 ? 0 : phi_count - q - i;
-        values[half - q - i] = (even - odd) - (se - so);
-        values[mirror] = (even + odd) - (se + so);
-        values[half + i] = (even - odd) + (se - so);
-        values[i] = (even + odd) + (se + so);
-      }
+      double* mirror_out = values + (phi_count - q);  // -phi_i at mirror_out[-i] (i + q > 0)
+      double* turned_out = values + (half - q);       // pi - phi_i at turned_out[-i]
+      for (std::size_t i = q == 0 ? 1 : 0; i < reps; ++i)
+        mirror_out[-static_cast<std::ptrdiff_t>(i)] = (cos_even[i] + cos_odd[i]) - (sin_even[i] + sin_odd[i]);
+      for (std::size_t i = 0; i < reps; ++i)
+        turned_out[-static_cast<std::ptrdiff_t>(i)] = (cos_even[i] - cos_odd[i]) - (sin_even[i] - sin_odd[i]);
+      for (std::size_t i = 0; i < reps; ++i)
+        values[half + i] = (cos_even[i] - cos_odd[i]) + (sin_even[i] - sin_odd[i]);
+      for (std::size_t i = 0; i < reps; ++i)
+        values[i] = (cos_even[i] + cos_odd[i]) + (sin_even[i] + sin_odd[i]);
     }
   });
   out.method = "fourier";
