@@ -20,7 +20,7 @@ struct MonteCarloOptions {
   int threads = 0;
   /// Reports finished samples (task "monte_carlo", one report per finished block at most);
   /// empty: none. Does not change the result.
-  ProgressCallback progress;
+  ProgressCallback progress = {};  // "= {}": {samples, seed, threads} stays warning-free
 };
 
 struct BruteForceOptions {
@@ -29,7 +29,7 @@ struct BruteForceOptions {
   int samples_per_factor = 60;
   int threads = 0;  ///< 0: all hardware threads. The result does not depend on it.
   /// Reports finished poses (task "brute_force"); empty: none. Does not change the result.
-  ProgressCallback progress;
+  ProgressCallback progress = {};  // "= {}": {samples_per_factor, threads} stays warning-free
 };
 
 /// Histograms of the end pose g_1 g_2 ... g_K of `factors` (base first) on each of `grids`
