@@ -174,6 +174,8 @@ int run_config(const std::filesystem::path& config_path, const std::filesystem::
   const kinerr::RunConfig config = with_flags(kinerr::load_run_config(config_path));
   prepare_output_directory(out_dir);
   const kinerr::RunResult result = execute_with_progress(config);
+  for (const auto& f : result.findings)
+    std::cerr << "kinerr: " << kinerr::to_string(f.severity) << ": " << f.to_string() << "\n";
   kinerr::write_run_outputs(result, out_dir);
   std::cout << kinerr::format_summary(result) << "outputs written to " << out_dir.string() << "\n";
   return 0;

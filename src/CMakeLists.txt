@@ -13,6 +13,7 @@ add_library(kinerr
   resources.cpp
   run.cpp
   se2_chain.cpp
+  se2_diagnostics.cpp
   se2_accuracy.cpp
   se2_exact.cpp
   se2_queries.cpp

@@ -644,7 +644,9 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
 
   if (const Field f = top.child("fourier"); f.present()) {
     f.expect_map({"band_limit", "p_grid", "resolution", "frame", "tolerance", "p_max", "window", "singular_terms",
-                  "clamp_support", "nonnegative"});
+                  "clamp_support", "nonnegative", "unresolved"});
+    if (f.child("unresolved").present())
+      config.fourier_spec.unresolved_error = f.child("unresolved").choice({"warn", "error"}) == "error";
     if (f.child("frame").present()) config.fourier_spec.frame = f.child("frame").choice({"base", "tool"});
     if (const Field r = f.child("resolution"); r.present()) {
       if (f.child("band_limit").present() || f.child("p_grid").present())

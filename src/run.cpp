@@ -70,6 +70,20 @@ nlohmann::json fourier_error_estimate(const RunResult& result) {
   return nullptr;
 }
 
+/// Appends findings to the result; throws InvalidInput for an error, and for a warning when
+/// fourier.unresolved is error.
+void report_findings(RunResult& result, const std::vector<ResolutionFinding>& findings, bool refuse_warnings) {
+  for (const auto& f : findings) {
+    if (f.check == "radial_table" && f.severity == FindingSeverity::error)
+      throw ResourceLimit(f.field + ": " + f.message);
+    if (f.severity == FindingSeverity::error || (refuse_warnings && f.severity == FindingSeverity::warning))
+      throw InvalidInput(f.field, f.message + (f.severity == FindingSeverity::warning
+                                                   ? " (fourier.unresolved: error refuses unresolved results)"
+                                                   : ""));
+    result.findings.push_back(f);
+  }
+}
+
 }  // namespace
 
 std::map<std::string, GridDensity> make_grids(const RunConfig& config) {
@@ -138,8 +152,19 @@ RunResult execute_run(const RunConfig& config, const ProgressCallback& progress)
     // frame (se2_tool_frame.hpp); queries use the same model.
     const bool tool_frame = config.fourier_spec.frame == "tool";
     const PoseModel model = tool_frame ? tool_frame_model(config.chain) : base_frame_model(config.chain);
-    if (tool_frame) model_densities(plan, model, grids, out);
     const FourierAccuracySpec& accuracy = config.fourier_spec.accuracy;
+    // Can this resolution resolve the density on these grids? Decided before computing, so that
+    // fourier.unresolved: error refuses early (se2_diagnostics.hpp).
+    AssessmentOptions assessment;
+    assessment.p_grid_checks = !accuracy.accurate();
+    if (accuracy.tolerance) assessment.p_max = -1.0;  // error control reports its own estimate
+    else if (accuracy.p_max) assessment.p_max = *accuracy.p_max;
+    if (!tool_frame && !accuracy.accurate() && grids.count("cartesian"))
+      assessment.radial_table_radius = max_corner_radius(grids.at("cartesian"));
+    if (config.queries)  // the HDR grid and the query points use a radial table about the model
+      assessment.radial_table_radius = std::max(assessment.radial_table_radius, 1.5 * model.support_radius);
+    report_findings(result, assess_resolution(model, plan, grids, assessment), config.fourier_spec.unresolved_error);
+    if (tool_frame) model_densities(plan, model, grids, out);
     if (!tool_frame && accuracy.accurate()) {
       // fourier.tolerance / p_max: the accurate position path (se2_accuracy.hpp).
       parameters["accuracy"] = accurate_position_densities(config.chain, plan.band_limit(), accuracy, grids, out);
@@ -163,12 +188,34 @@ RunResult execute_run(const RunConfig& config, const ProgressCallback& progress)
     if (accuracy.nonnegative && !accuracy.accurate())
       for (const char* name : {"cartesian", "polar"})
         if (out.count(name)) out[name] = clip_and_renormalise(out[name]);
+    if (const nlohmann::json estimate = fourier_error_estimate(result);
+        !estimate.is_null() && !estimate["reached"].get<bool>())
+      report_findings(result,
+                      {{"fourier.tolerance", "error_estimate", FindingSeverity::warning,
+                        "the error estimate " + std::to_string(estimate["l1"].get<double>()) +
+                            " does not reach the tolerance",
+                        estimate["l1"].get<double>(), estimate["tolerance"].get<double>()}},
+                      config.fourier_spec.unresolved_error);
+    std::map<std::string, bool> expect_unit_mass;  // grids the assessment found to hold the support
+    for (const auto& [name, density] : out) {
+      expect_unit_mass[name] = true;
+      for (const auto& f : result.findings)
+        if (f.field == "grids." + name && f.check == "grid_extent") expect_unit_mass[name] = false;
+    }
+    report_findings(result, assess_densities(out, expect_unit_mass, assessment), config.fourier_spec.unresolved_error);
+    if (!result.findings.empty()) {
+      parameters["warnings"] = nlohmann::json::array();
+      for (const auto& f : result.findings) parameters["warnings"].push_back(f.to_json());
+    }
     for (auto& [name, density] : out) density.parameters.update(parameters);
     result.seconds["fourier"] = seconds_since(start);
     stage_progress->finish();
     if (config.queries) {
       const auto queries_start = Clock::now();
       result.queries = answer_queries(plan, model, *config.queries);
+      for (const std::string& w : result.queries->warnings)
+        report_findings(result, {{"queries", "queries", FindingSeverity::warning, w, 0.0, 0.0}},
+                        config.fourier_spec.unresolved_error);
       result.seconds["fourier_queries"] = seconds_since(queries_start);
     }
   }
@@ -271,6 +318,8 @@ std::string format_summary(const RunResult& result) {
   if (const nlohmann::json estimate = fourier_error_estimate(result); !estimate.is_null())
     out << "  fourier L1 error estimate (plane) " << estimate["l1"].get<double>() << " for tolerance "
         << estimate["tolerance"].get<double>() << (estimate["reached"].get<bool>() ? "" : " (NOT reached)") << "\n";
+  for (const auto& f : result.findings)
+    out << "  " << to_string(f.severity) << ": " << f.to_string() << "\n";
   for (const auto& [grid, entry] : cmp.items()) {
     out << "  grid " << grid << ":\n";
     for (const auto& [method, stats] : entry["methods"].items())
@@ -334,6 +383,8 @@ void write_run_outputs(const RunResult& result, const std::filesystem::path& dir
                           {"comparison", compare_methods(result)}};
     if (const nlohmann::json estimate = fourier_error_estimate(result); !estimate.is_null())
       report["fourier_error_estimate"] = estimate;
+    report["warnings"] = nlohmann::json::array();
+    for (const auto& f : result.findings) report["warnings"].push_back(f.to_json());
     if (result.queries)
       report["queries"] = queries_to_json(*config.queries, *result.queries,
                                           result.query_monte_carlo ? &*result.query_monte_carlo : nullptr,

@@ -46,6 +46,9 @@ struct FourierSpec {
   /// fourier.tolerance / p_max / window / singular_terms / clamp_support / nonnegative
   /// (se2_accuracy.hpp): the accurate position path, error control and its options.
   FourierAccuracySpec accuracy;
+  /// fourier.unresolved: true ("error") refuses a result the resolution assessment warns about
+  /// (InvalidInput naming the field); false ("warn", the default) reports it.
+  bool unresolved_error = false;
 };
 
 struct OutputSpec {

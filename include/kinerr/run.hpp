@@ -12,6 +12,7 @@
 #include "kinerr/config.hpp"
 #include "kinerr/grid.hpp"
 #include "kinerr/progress.hpp"
+#include "kinerr/se2_diagnostics.hpp"
 #include "kinerr/se2_queries.hpp"
 
 namespace kinerr {
@@ -27,14 +28,20 @@ struct RunResult {
   /// counterparts when Monte Carlo is enabled.
   std::optional<QueryAnswers> queries;
   std::optional<QueryMonteCarlo> query_monte_carlo;
+  /// What the resolution assessment (se2_diagnostics.hpp) found about the Fourier results: notes
+  /// and warnings (with fourier.unresolved: error a warning is thrown instead).
+  std::vector<ResolutionFinding> findings;
 };
 
 /// The grids a configuration asks for, empty (values allocated, zero).
 std::map<std::string, GridDensity> make_grids(const RunConfig& config);
 
 /// Runs every enabled method on every grid. The run's estimated memory and time (estimate_run())
-/// are checked against config.limits first. @throws ResourceLimit for a run beyond the limits
-/// (check_resources()), InvalidInput.
+/// are checked against config.limits first; the Fourier settings are assessed before and the
+/// Fourier densities after the computation (assess_resolution, assess_densities).
+/// @throws ResourceLimit for a run beyond the limits (check_resources()); InvalidInput naming
+/// the field for a finding of severity error (non-finite values), and for a warning when
+/// fourier.unresolved is error.
 RunResult execute_run(const RunConfig& config);
 /// The same, reporting progress: Monte Carlo per sample, brute force per pose, the other methods
 /// as one unit each (tasks named like the methods, "monte_carlo_queries" for the query check).
