@@ -27,11 +27,27 @@ option(KINERR_BUILD_PYTHON "Build the Python module (needs pybind11 and Python 3
 option(KINERR_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(KINERR_ENABLE_OPENMP "Run the Fourier stages (p-nodes, grid syntheses) on all cores with OpenMP" ON)
 option(KINERR_INSTALL "Generate the install target" ${KINERR_IS_TOP_LEVEL})
+option(KINERR_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang, scripts/fuzz.sh)" OFF)
 
 if(KINERR_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Sanitizers for everything built here (library, CLI, tests, fuzzers), e.g. "address;undefined"
+# (scripts/test_sanitizers.sh) or "fuzzer-no-link;address;undefined" (fuzz/, clang). The Python
+# module and the install test make no sense with it: the interpreter and a consumer are not
+# instrumented.
+set(KINERR_SANITIZE "" CACHE STRING "Sanitizers (-fsanitize=...) for all targets, a list such as address;undefined")
+if(KINERR_SANITIZE)
+  list(JOIN KINERR_SANITIZE "," kinerr_sanitizers)
+  add_compile_options(-fsanitize=${kinerr_sanitizers} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${kinerr_sanitizers})
+  if("undefined" IN_LIST KINERR_SANITIZE)
+    # A UBSan report fails the run instead of printing and going on.
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -52,6 +68,9 @@ endif()
 if(KINERR_BUILD_BENCHMARKS)
   add_subdirectory(bench)
   add_subdirectory(tools)
+endif()
+if(KINERR_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 if(KINERR_BUILD_PYTHON)
   add_subdirectory(python)

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs what kinerr needs to build, test and benchmark on Debian 12 (run as root).
-# Idempotent: packages that are already present are left alone.
+# Idempotent: packages that are already present are left alone. clang-14 with libclang-rt-14-dev
+# (libFuzzer and the sanitizer runtimes) and llvm-14 (llvm-symbolizer, for readable reports) are
+# for scripts/fuzz.sh.
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
@@ -9,6 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   pybind11-dev python3-pybind11 python3-dev
   python3-numpy python3-scipy python3-matplotlib python3-mpmath python3-pytest
+  clang-14 libclang-rt-14-dev llvm-14
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -481,11 +481,14 @@ void model_densities(const SE2SpectrumPlan& plan, const PoseModel& model,
       points.emplace_back(name, std::move(local));
     }
     const SE2PositionDensity density(plan, plan.position_row(model.factors), r_max * (1.0 + 1e-9));
-    for (const auto& [name, local] : points) {
+    for (const auto& point_set : points) {
+      // Not a structured binding: clang 14 (the fuzz build) cannot capture one in a lambda.
+      const auto& name = point_set.first;
+      const auto& local_points = point_set.second;
       GridDensity d = grids.at(name);
       d.allocate();
-      parallel_indices(local.size(),
-                       [&](std::size_t i) { d.values[i] = density(local[i].x(), local[i].y()); });
+      parallel_indices(local_points.size(),
+                       [&](std::size_t i) { d.values[i] = density(local_points[i].x(), local_points[i].y()); });
       d.method = "fourier";
       d.sampling = "point values";
       d.parameters["frame"] = model.tool_frame ? "tool" : "base";

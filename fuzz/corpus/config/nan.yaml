@@ -1,0 +1,2 @@
+units: {length: m, angle: deg}
+chain: {links: [{length: .nan}]}
