@@ -445,6 +445,12 @@ SE2Chain parse_chain(const Field& f, const Units& units) {
   std::vector<SE2Link> pattern;
   for (const auto& l : links) pattern.push_back(parse_link(l, units));
   const long long repeat = f.child("repeat").present() ? f.child("repeat").integer(1, 100000) : 1;
+  // The repeated list is stored link by link: a long list repeated 100000 times would take
+  // gigabytes before any check of the run (a fuzzing finding, tests/data/fuzz_regressions/).
+  constexpr long long kMaxLinks = 100000;
+  if (repeat * static_cast<long long>(pattern.size()) > kMaxLinks)
+    f.child("repeat").fail(std::to_string(pattern.size()) + " links repeated " + std::to_string(repeat) +
+                           " times: more than " + std::to_string(kMaxLinks) + " links in all");
   for (long long r = 0; r < repeat; ++r) chain.links.insert(chain.links.end(), pattern.begin(), pattern.end());
   return chain;
 }
@@ -453,9 +459,14 @@ RadialQuadrature parse_p_grid(const Field& f) {
   const std::string rule = f.required("rule").choice({"paper_uniform", "trapezoid", "gauss_legendre"});
   if (rule == "gauss_legendre") {
     f.expect_map({"rule", "p_max", "panels", "order"});
-    return RadialQuadrature::gauss_legendre(f.required("p_max").positive(),
-                                            static_cast<int>(f.required("panels").integer(1, 1000000)),
-                                            static_cast<int>(f.child("order").present() ? f.child("order").integer(1, 200) : 10));
+    const double p_max = f.required("p_max").positive();
+    const long long panels = f.required("panels").integer(1, 1000000);
+    const long long order = f.child("order").present() ? f.child("order").integer(1, 200) : 10;
+    // As many nodes as the other rules allow (their count <= 1e7): the rule is built here, and
+    // 1e6 panels of 200 nodes would take 3 GB (a fuzzing finding, tests/data/fuzz_regressions/).
+    if (panels * order > 10000000)
+      f.child("panels").fail("panels x order = " + std::to_string(panels * order) + " nodes: at most 10000000");
+    return RadialQuadrature::gauss_legendre(p_max, static_cast<int>(panels), static_cast<int>(order));
   }
   f.expect_map({"rule", "step", "count"});
   const double step = f.required("step").positive();

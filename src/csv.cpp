@@ -119,11 +119,20 @@ CsvTable parse_csv(const std::string& text, const std::string& source, const std
 CsvTable read_csv(const std::filesystem::path& path, const std::string& field) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw InvalidInput(field, path.string() + " is a directory, not a file");
+  // Only regular files, read up to a bound: /dev/zero or a FIFO named in a configuration would
+  // fill the memory or block (a fuzzing finding, tests/data/fuzz_regressions/).
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    throw InvalidInput(field, path.string() + " is not a regular file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InvalidInput(field, "cannot read the file " + path.string());
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_csv(text.str(), path.string(), field);
+  std::string text;
+  char buffer[1 << 16];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+    text.append(buffer, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxCsvBytes)
+      throw InvalidInput(field, path.string() + " is larger than " + std::to_string(kMaxCsvBytes >> 20) + " MiB");
+  }
+  return parse_csv(text, path.string(), field);
 }
 
 }  // namespace kinerr

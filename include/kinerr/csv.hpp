@@ -27,8 +27,11 @@ struct CsvTable {
 /// not a finite number, records of different lengths, an empty or repeated header name, or no
 /// records at all.
 CsvTable parse_csv(const std::string& text, const std::string& source, const std::string& field);
-/// Reads and parses a file. @throws InvalidInput naming `field` and the path if it cannot be read
-/// or is a directory.
+/// Largest file read_csv() reads (measured samples are kilobytes).
+inline constexpr std::size_t kMaxCsvBytes = std::size_t{64} << 20;
+
+/// Reads and parses a file. @throws InvalidInput naming `field` and the path if it cannot be read,
+/// is a directory or another non-regular file (a FIFO, a device), or is larger than kMaxCsvBytes.
 CsvTable read_csv(const std::filesystem::path& path, const std::string& field);
 
 }  // namespace kinerr
