@@ -1,6 +1,7 @@
 // kinerr command-line tool. Library exceptions are turned into a one-line message and an exit
 // code here, once: 2 for bad input (configuration, parameters, limits), 1 for anything else.
 #include <CLI/CLI.hpp>
+#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
@@ -152,22 +153,24 @@ int run_paper(const std::filesystem::path& out_dir) {
   return 0;
 }
 
-/// --out must be a directory kinerr can write into. Checked (and created) before any computing,
-/// so that a long run does not fail at its end. @throws InvalidInput ("--out").
+/// --out must be a directory kinerr can write into. Checked before any computing, so that a long
+/// run does not fail at its end; nothing is created here, so a refused run leaves nothing behind
+/// (the outputs create the directory). @throws InvalidInput ("--out").
 void prepare_output_directory(const std::filesystem::path& out_dir) {
   namespace fs = std::filesystem;
   if (out_dir.empty()) throw kinerr::InvalidInput("--out", "the path is empty");
   std::error_code ec;
   if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec))
     throw kinerr::InvalidInput("--out", "'" + out_dir.string() + "' exists and is not a directory");
-  fs::create_directories(out_dir, ec);
-  if (ec) throw kinerr::InvalidInput("--out", "cannot create the directory '" + out_dir.string() + "': " + ec.message());
-  const fs::path probe = out_dir / ".kinerr-write-test";
-  {
-    std::ofstream test(probe);
-    if (!test) throw kinerr::InvalidInput("--out", "cannot write into '" + out_dir.string() + "'");
-  }
-  fs::remove(probe, ec);
+  // The nearest existing ancestor must be a directory we may write into.
+  fs::path existing = fs::absolute(out_dir, ec);
+  while (!existing.empty() && !fs::exists(existing, ec) && existing != existing.parent_path())
+    existing = existing.parent_path();
+  if (!fs::is_directory(existing, ec))
+    throw kinerr::InvalidInput("--out", "cannot create the directory '" + out_dir.string() + "': '" +
+                                            existing.string() + "' is not a directory");
+  if (::access(existing.c_str(), W_OK | X_OK) != 0)
+    throw kinerr::InvalidInput("--out", "cannot write into '" + existing.string() + "'");
 }
 
 int run_config(const std::filesystem::path& config_path, const std::filesystem::path& out_dir) {

@@ -214,7 +214,13 @@ SE2RadialTable::SE2RadialTable(const RadialQuadrature& quadrature,
   const double pmax = std::max(quadrature.pmax(), 1e-300);
   step_ = std::min(kStepTimesPmax / pmax, r_max);
   margin_ = static_cast<std::size_t>(kInterpolationOrder / 2 + 1);
-  count_ = static_cast<std::size_t>(std::ceil(r_max / step_)) + 2 * margin_ + 1;
+  // r_max p_max / 0.5 points, each a Bessel table per node: a density 1e-11 wide on a 1e-3 grid
+  // asked for 4e7 points (minutes, gigabytes). Refuse what would take more than ~10 s.
+  const double points = std::ceil(r_max / step_) + 2.0 * static_cast<double>(margin_) + 1.0;
+  if (!(points * static_cast<double>(nodes_.size()) * static_cast<double>(max_order_ + 1) <= 2e9))
+    throw ResourceLimit("radial table: r_max * p_max = " + std::to_string(r_max * pmax) +
+                        " needs too many points for " + std::to_string(nodes_.size()) + " nodes");
+  count_ = static_cast<std::size_t>(points);
   const std::size_t cols = orders_.size();
   table_.resize(count_ * cols);
   detail::parallel_for(count_, threads, [&](std::size_t j) {

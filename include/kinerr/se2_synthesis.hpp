@@ -77,7 +77,8 @@ class SE2RadialTable {
   static constexpr int kInterpolationOrder = 16;
 
   /// The table is filled on `threads` threads (each grid radius by one thread).
-  /// @throws InvalidInput if r_max is not finite and > 0 or shapes do not match.
+  /// @throws InvalidInput if r_max is not finite and > 0 or shapes do not match; ResourceLimit if
+  /// the table would need more than ~2e9 Bessel values (r_max p_max / 0.5 points x nodes x orders).
   SE2RadialTable(const RadialQuadrature& quadrature, const Eigen::MatrixXcd& coefficients,
                  std::vector<int> orders, double r_max, int threads = 1);
   std::size_t columns() const { return orders_.size(); }

@@ -178,7 +178,10 @@ void bind_fourier(py::module_& m) {
       .def(py::init<const SE2SpectrumPlan&, const GridDensity&>(), py::arg("plan"),
            py::arg("polar_grid"),
            "Raises InvalidInput unless `polar_grid` is a polar_rphi grid with r >= 0.")
-      .def("execute", &SE2PolarSynthesis::execute, py::arg("position_row"),
+      .def("execute",
+           static_cast<GridDensity (SE2PolarSynthesis::*)(const Eigen::MatrixXcd&) const>(
+               &SE2PolarSynthesis::execute),
+           py::arg("position_row"),
            py::call_guard<py::gil_scoped_release>(),
            "p(r_j, phi_l) (w.r.t. dx dy) from SE2SpectrumPlan.position_row(), as a GridDensity "
            "of point values:\np(r, phi) = (1/2pi) [Re a_0(r) + 2 sum_{n>=1} Re(a_n(r) e^{-i n "
