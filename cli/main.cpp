@@ -71,6 +71,11 @@ int run_paper(const std::filesystem::path& out_dir) {
   for (const Case c : {Case{0.1, "figure2"}, Case{0.3, "figure3"}}) {
     const kinerr::RunConfig config = with_flags(kinerr::paper_run_config(c.sigma2));
     const kinerr::RunResult result = execute_with_progress(config);
+    // The paper's own resolution (M = 10, p_max = 60) is kept to reproduce its figures; what it
+    // cannot resolve is said, as for any run.
+    for (const auto& f : result.findings)
+      std::cerr << "kinerr: " << kinerr::to_string(f.severity) << ": " << config.name << ": " << f.to_string()
+                << "\n";
     kinerr::RunConfig written = config;
     written.outputs.png = false;  // the paper's own two-panel figure is drawn below
     kinerr::RunResult to_write = result;
