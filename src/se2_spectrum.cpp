@@ -52,6 +52,12 @@ Eigen::MatrixXcd se2_iur(const SE2& g, double p, int band_limit) {
 RadialQuadrature RadialQuadrature::paper_uniform(double dp, int count) {
   if (!std::isfinite(dp) || !(dp > 0.0)) throw InvalidInput("p_grid.step", "must be finite and > 0");
   if (count < 1) throw InvalidInput("p_grid.count", "must be at least 1");
+  // step 1e308 with count 2 would give infinite nodes and weights (p_max dp is the largest weight).
+  if (!std::isfinite(dp * count) || !std::isfinite(dp * count * dp))
+    throw InvalidInput("p_grid.step", "step x count (p_max) and step x p_max must be finite");
+  if (count > kMaxRadialNodes)
+    throw ResourceLimit("p_grid.count: " + std::to_string(count) + " nodes, more than " +
+                        std::to_string(kMaxRadialNodes));
   RadialQuadrature q;
   q.rule = "paper_uniform";
   q.parameters = {{"rule", q.rule}, {"step", dp}, {"count", count}, {"p_max", dp * count}};
@@ -78,6 +84,9 @@ RadialQuadrature RadialQuadrature::gauss_legendre(double pmax, int panels, int o
   if (!std::isfinite(pmax) || !(pmax > 0.0)) throw InvalidInput("p_grid.p_max", "must be finite and > 0");
   if (panels < 1) throw InvalidInput("p_grid.panels", "must be at least 1");
   if (order < 1 || order > 200) throw InvalidInput("p_grid.order", "must lie in [1, 200]");
+  if (static_cast<long long>(panels) * order > kMaxRadialNodes)
+    throw ResourceLimit("p_grid: panels x order = " + std::to_string(static_cast<long long>(panels) * order) +
+                        " nodes, more than " + std::to_string(kMaxRadialNodes));
   RadialQuadrature q;
   q.rule = "gauss_legendre";
   q.parameters = {{"rule", q.rule}, {"p_max", pmax}, {"panels", panels}, {"order", order}};

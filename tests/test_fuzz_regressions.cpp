@@ -81,6 +81,9 @@ const std::map<std::string, Expected> kExpected = {
     // 1e6 panels x 200 Gauss-Legendre nodes: a 2e8-node p-rule, 3 GB.
     {"config/gauss-legendre-2e8-nodes.yaml",
      {"ConfigError", "panels x order = 200000000 nodes: at most 10000000"}},
+    // p_k = k 1e308: infinite nodes and weights, refused only later by the plan.
+    {"config/paper-uniform-infinite-nodes.yaml",
+     {"ConfigError", "step x count (p_max) and step x p_max must be finite"}},
     // An empirical joint whose samples file is /dev/zero: read without end.
     {"config/empirical-file-dev-zero.yaml", {"ConfigError", "/dev/zero is not a regular file"}},
 };

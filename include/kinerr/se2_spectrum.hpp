@@ -23,6 +23,8 @@ namespace kinerr {
 
 /// Band limit: |m|, |n| <= M. The largest accepted value.
 inline constexpr int kMaxBandLimit = 512;
+/// Most p-nodes a RadialQuadrature rule builds (the configuration loader refuses more too).
+inline constexpr int kMaxRadialNodes = 10000000;
 
 /// Bessel values below this are dropped from translation products: spectrum rows are bounded by
 /// 1 in modulus, so the omitted terms change no entry by more than about 2e-18.
@@ -67,13 +69,16 @@ struct RadialQuadrature {
 
   /// The paper's rule: p_k = k dp (k = 1..count), mu_k = dp p_k. Misses the p = 0 end correction
   /// and so shifts the position density by about -dp^2 / (24 pi) (docs/conventions.md).
-  /// @throws InvalidInput if dp <= 0 or count < 1.
+  /// @throws InvalidInput if dp <= 0, count < 1 or dp count or dp^2 count is not finite;
+  /// ResourceLimit if count > kMaxRadialNodes.
   static RadialQuadrature paper_uniform(double dp, int count);
   /// Trapezoid on p_k = k dp (k = 0..count) for the integrand p h(p), with the Euler-Maclaurin
   /// end correction at p = 0, which for that odd integrand is (dp^2/12) h(0): a node at p = 0
   /// with weight dp^2/12. The node at pmax gets the usual half weight.
   static RadialQuadrature trapezoid(double dp, int count);
   /// Gauss-Legendre with `order` nodes on each of `panels` equal panels of [0, pmax].
+  /// @throws InvalidInput for pmax not finite and > 0, panels < 1 or order outside [1, 200];
+  /// ResourceLimit if panels x order > kMaxRadialNodes.
   static RadialQuadrature gauss_legendre(double pmax, int panels, int order);
 
   double pmax() const;
