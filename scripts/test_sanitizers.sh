@@ -13,5 +13,6 @@ cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DKINERR_SANITIZE="addres
 cmake --build "$dir" -j "$jobs"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+export LSAN_OPTIONS=suppressions=$PWD/scripts/lsan.supp:print_suppressions=0
 # Label `asan_slow`: tests too slow under the sanitizers (none at present; see docs/robustness.md).
 ctest --test-dir "$dir" --output-on-failure -j "$jobs" -LE asan_slow "$@"

@@ -295,7 +295,8 @@ QueryAnswers answer_queries(const SE2SpectrumPlan& plan, const PoseModel& model,
     small.nodes = {p, 0.5 * p};
     small.weights = {1.0, 1.0};
     small.rule = "moments";
-    const SE2SpectrumPlan tiny(std::min(band, 8), small);
+    // Orders 0..2 of the row are read below: the tiny plan needs M >= 2 whatever the run's band.
+    const SE2SpectrumPlan tiny(std::clamp(band, 2, 8), small);
     const Eigen::MatrixXcd r = tiny.position_row(model.factors);
     const int c = tiny.band_limit();
     auto extrapolate = [](cd at_p, cd at_half) { return (4.0 * at_half - at_p) / 3.0; };

@@ -63,26 +63,31 @@ TEST(Queries, MomentsOfOneLinkAreTheClosedForm) {
   const auto model_error = std::make_shared<VonMises>(5.0);
   SE2Chain chain;
   chain.links.push_back({length, theta0, model_error, nullptr, nullptr});
-  const SE2SpectrumPlan plan(16, RadialQuadrature::gauss_legendre(40.0, 8, 10));
-  QuerySpec spec;
-  spec.target = SE2(0.0, 0.0, 0.0);
-  spec.eps = {0.2};
-  spec.hdr_probabilities = {};
-  const QueryAnswers a = answer_queries(plan, base_frame_model(chain), spec);
-  const std::complex<double> c1 = model_error->fourier_coefficient(1),
-                             c2 = model_error->fourier_coefficient(2);
-  const std::complex<double> mean = length * std::polar(1.0, theta0) * c1;
-  const std::complex<double> second =
-      length * length * std::polar(1.0, 2 * theta0) * c2 - mean * mean;
-  const double trace = length * length - std::norm(mean);
-  // Richardson from p R = 0.02 and 0.01: neglected terms ~ (pR)^4 / 1000 ~ 1e-10 relative.
-  constexpr double kMomentTol = 1e-9;
-  EXPECT_NEAR(a.moments.mean.x(), mean.real(), kMomentTol);
-  EXPECT_NEAR(a.moments.mean.y(), mean.imag(), kMomentTol);
-  EXPECT_NEAR(a.moments.covariance(0, 0), 0.5 * (trace + second.real()), kMomentTol);
-  EXPECT_NEAR(a.moments.covariance(1, 1), 0.5 * (trace - second.real()), kMomentTol);
-  EXPECT_NEAR(a.moments.covariance(0, 1), 0.5 * second.imag(), kMomentTol);
-  EXPECT_NEAR(std::abs(a.moments.orientation - std::polar(1.0, theta0) * c1), 0.0, 1e-14);
+  // The moments come from their own small-p probe, whatever the plan's band limit: band limit 1
+  // (the probe reads orders up to 2) once read past the end of its row.
+  for (const int band : {16, 1}) {
+    SCOPED_TRACE("band limit " + std::to_string(band));
+    const SE2SpectrumPlan plan(band, RadialQuadrature::gauss_legendre(40.0, 8, 10));
+    QuerySpec spec;
+    spec.target = SE2(0.0, 0.0, 0.0);
+    spec.eps = {0.2};
+    spec.hdr_probabilities = {};
+    const QueryAnswers a = answer_queries(plan, base_frame_model(chain), spec);
+    const std::complex<double> c1 = model_error->fourier_coefficient(1),
+                               c2 = model_error->fourier_coefficient(2);
+    const std::complex<double> mean = length * std::polar(1.0, theta0) * c1;
+    const std::complex<double> second =
+        length * length * std::polar(1.0, 2 * theta0) * c2 - mean * mean;
+    const double trace = length * length - std::norm(mean);
+    // Richardson from p R = 0.02 and 0.01: neglected terms ~ (pR)^4 / 1000 ~ 1e-10 relative.
+    constexpr double kMomentTol = 1e-9;
+    EXPECT_NEAR(a.moments.mean.x(), mean.real(), kMomentTol);
+    EXPECT_NEAR(a.moments.mean.y(), mean.imag(), kMomentTol);
+    EXPECT_NEAR(a.moments.covariance(0, 0), 0.5 * (trace + second.real()), kMomentTol);
+    EXPECT_NEAR(a.moments.covariance(1, 1), 0.5 * (trace - second.real()), kMomentTol);
+    EXPECT_NEAR(a.moments.covariance(0, 1), 0.5 * second.imag(), kMomentTol);
+    EXPECT_NEAR(std::abs(a.moments.orientation - std::polar(1.0, theta0) * c1), 0.0, 1e-14);
+  }
 }
 
 TEST(Queries, BaseAndToolFrameGiveTheSameAnswers) {
