@@ -7,9 +7,11 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <new>
 #include <string>
 #include <thread>
 #include <vector>
@@ -103,52 +105,60 @@ TEST(ResourceEstimate, MonteCarloCountArraysCounted) {
   EXPECT_EQ(estimate.result_bytes(), cells * 8.0);
 }
 
-/// Peak resident memory (VmHWM) in bytes, or -1.
-double peak_rss() {
-  std::ifstream in("/proc/self/status");
-  std::string key;
-  while (in >> key) {
-    if (key == "VmHWM:") {
-      double kb = 0;
-      in >> kb;
-      return kb * 1024.0;
-    }
-    in.ignore(1 << 20, '\n');
+}  // namespace
+}  // namespace kinerr
+
+// Live and peak bytes allocated through the global operator new (every std::vector, hence every
+// grid, count array and running sum), with a 16-byte header holding the size. Unlike the
+// resident set this is the program's own memory, the same with and without sanitizers.
+namespace {
+std::atomic<long long> g_live_bytes{0}, g_peak_bytes{0};
+constexpr std::size_t kHeader = 16;
+
+void* counted_allocate(std::size_t size) noexcept {
+  auto* block = static_cast<unsigned char*>(std::malloc(size + kHeader));
+  if (!block) return nullptr;
+  *reinterpret_cast<std::size_t*>(block) = size;
+  const long long live = g_live_bytes += static_cast<long long>(size);
+  long long peak = g_peak_bytes.load();
+  while (live > peak && !g_peak_bytes.compare_exchange_weak(peak, live)) {
   }
-  return -1.0;
+  return block + kHeader;
 }
-double current_rss() {
-  std::ifstream in("/proc/self/status");
-  std::string key;
-  while (in >> key) {
-    if (key == "VmRSS:") {
-      double kb = 0;
-      in >> kb;
-      return kb * 1024.0;
-    }
-    in.ignore(1 << 20, '\n');
-  }
-  return -1.0;
+void counted_free(void* p) noexcept {
+  if (!p) return;
+  auto* block = static_cast<unsigned char*>(p) - kHeader;
+  g_live_bytes -= static_cast<long long>(*reinterpret_cast<std::size_t*>(block));
+  std::free(block);
 }
+void* counted_allocate_or_throw(std::size_t size) {
+  if (void* p = counted_allocate(size)) return p;
+  throw std::bad_alloc();
+}
+}  // namespace
+
+void* operator new(std::size_t size) { return counted_allocate_or_throw(size); }
+void* operator new[](std::size_t size) { return counted_allocate_or_throw(size); }
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept { return counted_allocate(size); }
+void* operator new[](std::size_t size, const std::nothrow_t&) noexcept { return counted_allocate(size); }
+void operator delete(void* p) noexcept { counted_free(p); }
+void operator delete[](void* p) noexcept { counted_free(p); }
+void operator delete(void* p, std::size_t) noexcept { counted_free(p); }
+void operator delete[](void* p, std::size_t) noexcept { counted_free(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { counted_free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { counted_free(p); }
+
+namespace kinerr {
+namespace {
 
 TEST(ResourceEstimate, PeakMemoryOfALargeGridBracketsTheMeasuredPeak) {
-  // A 1500 x 1500 grid (18 MB per array) for Monte Carlo and brute force on one thread: the
-  // measured growth of the peak resident set (VmHWM, reset through /proc/self/clear_refs) must not
+  // A 1500 x 1500 grid (18 MB per array) for Monte Carlo and brute force on one thread: the peak
+  // of the bytes live through operator new during the run, above those live before it, must not
   // exceed the estimate, and the estimate (which also counts the .npy buffer the CLI would format)
-  // must not exceed it by more than kMaxOverestimate. kAllocatorSlack: heap bookkeeping and page
-  // granularity the model does not count. Skipped under sanitizers, whose shadow memory and
-  // quarantine are not the program's.
+  // must not exceed it by more than kMaxOverestimate. kAllocatorSlack: small allocations the
+  // model does not count.
   constexpr double kMaxOverestimate = 2.5;
   constexpr double kAllocatorSlack = 1.2;
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-  GTEST_SKIP() << "sanitizer build";
-#endif
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
-    __has_feature(memory_sanitizer)
-  GTEST_SKIP() << "sanitizer build";
-#endif
-#endif
   RunConfig config = small_config();
   config.fourier = config.exact = config.gaussian_first_order = false;
   config.polar.reset();
@@ -157,16 +167,11 @@ TEST(ResourceEstimate, PeakMemoryOfALargeGridBracketsTheMeasuredPeak) {
   config.cartesian = CartesianGridSpec{-3.2, 3.2, -3.2, 3.2, 1500, 1500};
   config.threads = 1;
   config.monte_carlo->threads = config.brute_force->threads = 1;
-  {
-    std::ofstream reset("/proc/self/clear_refs");
-    if (!(reset << "5" << std::flush)) GTEST_SKIP() << "cannot reset VmHWM here";
-  }
-  const double baseline = current_rss();
-  if (peak_rss() < 0 || baseline < 0 || peak_rss() > baseline * 1.05 + (1 << 20))
-    GTEST_SKIP() << "VmHWM was not reset";
-  const RunResult result = execute_run(config);
-  const double growth = peak_rss() - baseline;
   const double estimated = estimate_run(config).peak_bytes;
+  const long long baseline = g_live_bytes.load();
+  g_peak_bytes = baseline;
+  const RunResult result = execute_run(config);
+  const double growth = static_cast<double>(g_peak_bytes.load() - baseline);
   std::printf("peak memory: measured growth %.4g bytes, estimate %.4g bytes\n", growth, estimated);
   EXPECT_LE(growth, kAllocatorSlack * estimated) << "measured " << growth << " bytes";
   EXPECT_GE(growth * kMaxOverestimate, estimated) << "measured " << growth << " bytes";
