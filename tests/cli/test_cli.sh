@@ -2,13 +2,8 @@
 # CLI end to end: a good configuration writes every promised file (numpy can read the densities
 # and the sidecars name the axes); bad configurations exit with code 2, a one-line message naming
 # the field, and leave no output behind.
-set -u
-kinerr="$1"
+source "$(dirname "$0")/harness.sh" "$1"
 source_dir="$2"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 
 cat > "$work/good.yaml" <<'YAML'
 name: two-link
@@ -150,5 +145,4 @@ then fail "queries report check"; fi
 "$kinerr" frobnicate > /dev/null 2>&1
 [ $? = 2 ] || fail "unknown subcommand: exit code not 2"
 
-if [ "$failures" = 0 ]; then echo "cli: all checks passed"; exit 0; fi
-echo "cli: $failures failure(s)"; exit 1
+finish cli

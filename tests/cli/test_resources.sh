@@ -3,12 +3,7 @@
 # up front with exit 2, one line naming the field, the estimate and the limit, and no output
 # written; limits come from the configuration or the command line; --progress always prints a bar
 # on stderr for a Monte Carlo run and leaves stdout as it is without it.
-set -u
-kinerr="$1"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$(dirname "$0")/harness.sh" "$1"
 
 head_yaml() {
   cat <<'YAML'
@@ -110,8 +105,4 @@ diff <(grep -v ' time ' "$work/stdout-always") <(grep -v ' time ' "$work/stdout-
 [ $? -eq 2 ] || fail "--progress sometimes accepted"
 grep -qF -- "--progress: sometimes not in {auto,always,never}" "$work/stderr" || fail "--progress message: $(cat "$work/stderr")"
 
-if [ "$failures" -ne 0 ]; then
-  echo "$failures failure(s)"
-  exit 1
-fi
-echo "all resource CLI checks passed"
+finish "cli resources"

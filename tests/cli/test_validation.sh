@@ -2,12 +2,7 @@
 # The CLI rules of docs/validation.md (V-cli-*), one check each: exit code 2, one line on stderr
 # that names the field (or the argument) and the rule, nothing on stdout, no output file.
 # tests/test_validation.cpp checks that every V-cli ID documented is checked here.
-set -u
-kinerr="$1"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$(dirname "$0")/harness.sh" "$1"
 
 cat > "$work/good.yaml" <<'YAML'
 name: tiny
@@ -59,5 +54,4 @@ expect_refusal V-cli-one-line 'a\nb' "unknown key" -- run "$work/newline.yaml" -
 [ ! -e "$work/good-out/.kinerr-write-test" ] || fail "the --out write test left its probe behind"
 "$kinerr" --help > /dev/null 2>&1 || fail "--help exits non-zero"
 
-if [ "$failures" = 0 ]; then echo "cli validation: all checks passed"; exit 0; fi
-echo "cli validation: $failures failure(s)"; exit 1
+finish "cli validation"
