@@ -86,15 +86,16 @@ void SE2PolarSynthesis::plan_angular_symmetry(const Axis& phi_axis) {
   representative_count_ = symmetric_ ? count / 4 + (symmetry_offset_ == 0 ? 1 : 0) : count;
 
   // Basis rows grouped: cos even n, cos odd n, sin even n, sin odd n.
-  basis_terms_.clear();
+  cos_row_.assign(static_cast<std::size_t>(band_limit_) + 1, 0);
+  sin_row_.assign(static_cast<std::size_t>(band_limit_) + 1, 0);
   std::vector<std::pair<int, bool>> rows;  // (n, is_sine)
   for (int group = 0; group < 4; ++group) {
     group_begin_[group] = rows.size();
     const bool sine = group >= 2, odd = group % 2 == 1;
     for (int n = sine ? 1 : 0; n <= band_limit_; ++n)
       if ((n % 2 == 1) == odd) {
+        (sine ? sin_row_ : cos_row_)[static_cast<std::size_t>(n)] = rows.size();
         rows.emplace_back(n, sine);
-        basis_terms_.push_back(sine ? static_cast<std::size_t>(band_limit_ + n) : static_cast<std::size_t>(n));
       }
   }
   group_begin_[4] = rows.size();
@@ -145,11 +146,10 @@ void SE2PolarSynthesis::execute(const Eigen::MatrixXcd& position_row, GridDensit
   constexpr std::size_t kRadiusBlock = 8;
   const std::size_t blocks = (radius_count_ + kRadiusBlock - 1) / kRadiusBlock;
   detail::parallel_for(blocks, threads_, [&](std::size_t block) {
-    std::vector<double> scratch(2 * orders + 2 * terms + 4 * reps);
+    std::vector<double> scratch(2 * orders + terms + 4 * reps);
     double* re = scratch.data();
     double* im = re + orders;
-    double* c = im + orders;
-    double* group_coefficients = c + terms;
+    double* group_coefficients = im + orders;  // Re a_n and Im a_n in the basis rows' order
     double* partial = group_coefficients + terms;
     const std::size_t j_end = std::min(radius_count_, (block + 1) * kRadiusBlock);
     for (std::size_t j = block * kRadiusBlock; j < j_end; ++j) {
@@ -157,12 +157,11 @@ void SE2PolarSynthesis::execute(const Eigen::MatrixXcd& position_row, GridDensit
                         orders, node_count_, re, im);
       for (std::size_t n = 0; n < orders; ++n) {
         const cd a = order_factor[n] * cd(re[n], im[n]);
-        c[n] = a.real();
-        if (n > 0) c[static_cast<std::size_t>(band_limit_) + n] = a.imag();
+        group_coefficients[cos_row_[n]] = a.real();
+        if (n > 0) group_coefficients[sin_row_[n]] = a.imag();
       }
       // Partial sums over the four groups at the representative angles, then every image with
       // its signs: the mirror phi -> -phi flips the sines, the half turn the odd orders.
-      for (std::size_t b = 0; b < terms; ++b) group_coefficients[b] = c[basis_terms_[b]];
       for (int g = 0; g < 4; ++g)
         detail::combine_rows(group_coefficients + group_begin_[g], group_begin_[g + 1] - group_begin_[g],
                              angular_.data() + group_begin_[g] * reps, reps, reps,

@@ -59,7 +59,7 @@ class SE2PolarSynthesis {
   std::size_t symmetry_offset_ = 0;   // q: the mirror image of angle i is -q - i (mod L)
   std::size_t representative_count_ = 0;
   std::vector<double> angular_;       // basis row b at representative i: angular_[b * count + i]
-  std::vector<std::size_t> basis_terms_;  // coefficient index ([Re a_0..a_M, Im a_1..a_M]) of row b
+  std::vector<std::size_t> cos_row_, sin_row_;  // basis row of cos n phi and sin n phi, by n
   std::size_t group_begin_[5] = {};       // rows of the groups cos-even, cos-odd, sin-even, sin-odd
 };
 
