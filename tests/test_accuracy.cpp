@@ -28,6 +28,7 @@ using kinerr::SE2AccuratePosition;
 using kinerr::SE2Chain;
 using kinerr::SE2ExactDensity;
 using kinerr::SingularTerm;
+using kinerr::testing::gauss_legendre;
 using kinerr::testing::RelativelyNear;
 
 constexpr double pi = std::numbers::pi;
@@ -37,27 +38,6 @@ kinerr::AngleErrorModelPtr wn(double stddev_deg) {
   return std::make_shared<kinerr::WrappedNormal>(kinerr::WrappedNormal::standard(stddev_deg * deg));
 }
 
-void gauss_legendre(int n, std::vector<double>& x, std::vector<double>& w) {
-  x.assign(static_cast<std::size_t>(n), 0.0);
-  w.assign(static_cast<std::size_t>(n), 0.0);
-  for (int i = 0; i < n; ++i) {
-    double t = std::cos(pi * (i + 0.75) / (n + 0.5)), dp = 0.0;
-    for (int it = 0; it < 100; ++it) {
-      double p0 = 1.0, p1 = t;
-      for (int k = 2; k <= n; ++k) {
-        const double p2 = ((2.0 * k - 1.0) * t * p1 - (k - 1.0) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      dp = n * (t * p1 - p0) / (t * t - 1.0);
-      const double step = p1 / dp;
-      t -= step;
-      if (std::abs(step) < 1e-16) break;
-    }
-    x[static_cast<std::size_t>(i)] = t;
-    w[static_cast<std::size_t>(i)] = 2.0 / ((1.0 - t * t) * dp * dp);
-  }
-}
 
 /// A 3R arm with unequal links, a base, a tool and an exact joint (three random joints).
 SE2Chain general_arm() {

@@ -59,4 +59,28 @@ inline ::testing::AssertionResult RelativelyNear(double actual, double expected,
   return ::testing::AssertionFailure() << out.str();
 }
 
+/// Gauss-Legendre nodes and weights on [-1, 1] by Newton's method on P_n: a reference written
+/// for the tests, independent of the library's gauss_legendre_rule.
+inline void gauss_legendre(int n, std::vector<double>& x, std::vector<double>& w) {
+  x.assign(static_cast<std::size_t>(n), 0.0);
+  w.assign(static_cast<std::size_t>(n), 0.0);
+  for (int i = 0; i < n; ++i) {
+    double t = std::cos(3.14159265358979323846 * (i + 0.75) / (n + 0.5)), dp = 0.0;
+    for (int it = 0; it < 100; ++it) {
+      double p0 = 1.0, p1 = t;
+      for (int k = 2; k <= n; ++k) {
+        const double p2 = ((2.0 * k - 1.0) * t * p1 - (k - 1.0) * p0) / k;
+        p0 = p1;
+        p1 = p2;
+      }
+      dp = n * (t * p1 - p0) / (t * t - 1.0);
+      const double step = p1 / dp;
+      t -= step;
+      if (std::abs(step) < 1e-16) break;
+    }
+    x[static_cast<std::size_t>(i)] = t;
+    w[static_cast<std::size_t>(i)] = 2.0 / ((1.0 - t * t) * dp * dp);
+  }
+}
+
 }  // namespace kinerr::testing

@@ -33,6 +33,7 @@ using kinerr::SE2Chain;
 using kinerr::SE2PositionDensity;
 using kinerr::SE2SpectrumPlan;
 using kinerr::WrappedNormal;
+using kinerr::testing::gauss_legendre;
 using kinerr::testing::RelativelyNear;
 
 constexpr double pi = std::numbers::pi;
@@ -55,26 +56,6 @@ SE2Chain paper_geometry_standard(double variance) {
   return chain;
 }
 
-/// Gauss-Legendre nodes and weights on [-1, 1] (Newton's method), written for the tests.
-void gauss_legendre(int n, std::vector<double>& x, std::vector<double>& w) {
-  x.resize(n);
-  w.resize(n);
-  for (int i = 0; i < n; ++i) {
-    double t = std::cos(pi * (i + 0.75) / (n + 0.5)), dp = 0.0;
-    for (int it = 0; it < 60; ++it) {
-      double p0 = 1.0, p1 = t;
-      for (int k = 2; k <= n; ++k) {
-        const double p2 = ((2.0 * k - 1.0) * t * p1 - (k - 1.0) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      dp = n * (t * p1 - p0) / (t * t - 1.0);
-      t -= p1 / dp;
-    }
-    x[i] = t;
-    w[i] = 2.0 / ((1.0 - t * t) * dp * dp);
-  }
-}
 
 /// A Cartesian histogram of end positions: counts on `cells` x `cells` over [lo, hi]^2.
 struct Histogram2D {
