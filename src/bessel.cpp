@@ -17,20 +17,38 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <type_traits>
 #include <vector>
 
 #include "kinerr/errors.hpp"
 
+// The four-lane vector helpers are internal and inlined, so the ABI note GCC gives for passing
+// them without AVX does not apply.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
 namespace kinerr {
 namespace {
 
 using Index = std::int64_t;
+
+// Where J_0..J_N of one argument go: J_n at p[n * stride] (stride 1 for one argument's orders
+// side by side, the argument count for an order-major table).
+struct Row {
+  double* p = nullptr;
+  std::size_t stride = 1;
+  double& operator[](Index n) const { return p[static_cast<std::size_t>(n) * stride]; }
+};
 // Two arguments side by side with GCC/Clang vector extensions: one SSE2 register on baseline
 // x86-64 (NEON on AArch64, emulated elsewhere).
 using Vec2 = double __attribute__((vector_size(16)));
 using Vec2Bits = std::uint64_t __attribute__((vector_size(16)));
+// Four arguments side by side: one AVX register in the AVX2 and AVX-512 builds of the table
+// kernels (two SSE2 registers in the baseline build).
+using Vec4 = double __attribute__((vector_size(32)));
+using Vec4Bits = std::uint64_t __attribute__((vector_size(32)));
 
 // Below this argument the power series J_n(x) = (x/2)^n/n! (1 - q/(n+1) + q^2/(2(n+1)(n+2)))
 // with q = x^2/4 is exact to rounding (the next term is below q^3/6 < 1e-26), and the backward
@@ -60,6 +78,13 @@ template <>
 struct BitsOf<Vec2> {
   using type = Vec2Bits;
 };
+template <>
+struct BitsOf<Vec4> {
+  using type = Vec4Bits;
+};
+
+template <class V>
+constexpr int kLanes = static_cast<int>(sizeof(V) / sizeof(double));
 
 // The same coefficients broadcast to every lane, so that the vector code loads them directly.
 template <class V, std::size_t K>
@@ -239,7 +264,7 @@ inline void hankel_with(const V& x, const V& s, const V& c, V& j0, V& j1) {
   if constexpr (std::is_same_v<V, double>) {
     root = std::sqrt(inv);
   } else {
-    root = Vec2{std::sqrt(inv[0]), std::sqrt(inv[1])};
+    for (int l = 0; l < kLanes<V>; ++l) root[l] = std::sqrt(inv[l]);
   }
   // sqrt(2/(pi x)) with the 1/sqrt(2) of cos(pi/4) folded in. cos chi and sin chi are expanded in
   // cos x and sin x so that no rounded multiple of pi is subtracted from a large x:
@@ -331,27 +356,34 @@ Index miller_start(Index n_top, double x) {
   return m + (m & 1);  // even, so that the sum rule collects f_M, f_{M-2}, ..., f_0
 }
 
-// Start orders for one top order N and x in [0, limit()) (the whole Miller range x < 25 and the
-// orders above x for 25 <= x < N), tabulated on cells of width 1/2 at each cell's upper end (the
-// start order does not decrease with x) and computed when first needed.
+// Start orders for one top order N <= kLongOrderRange and x in [0, limit()) (the whole Miller
+// range x < 25 and the orders above x for 25 <= x < N), tabulated on cells of width 1/2 at each
+// cell's upper end (the start order does not decrease with x). One table per N for the whole
+// process, filled on first use: the polar synthesis alone builds one Bessel table per radius.
 class MillerStarts {
  public:
-  explicit MillerStarts(Index n_top)
-      : n_top_(n_top),
-        starts_(static_cast<std::size_t>(std::max(kHankelThreshold, static_cast<double>(n_top)) *
-                                         kCellsPerUnit)) {}
-  double limit() const { return static_cast<double>(starts_.size()) / kCellsPerUnit; }
-  Index operator()(double x) {
-    const std::size_t cell = static_cast<std::size_t>(x * kCellsPerUnit);
-    Index& m = starts_[cell];
-    if (m == 0) m = miller_start(n_top_, static_cast<double>(cell + 1) / kCellsPerUnit);
-    return m;
+  static constexpr double kCellsPerUnit = 2.0;
+  static const MillerStarts& shared(Index n_top) {
+    static std::array<std::once_flag, kLongOrderRange + 1> once;
+    static std::array<MillerStarts, kLongOrderRange + 1> tables;
+    const auto i = static_cast<std::size_t>(n_top);
+    std::call_once(once[i], [&] { tables[i] = MillerStarts(n_top); });
+    return tables[i];
   }
+  MillerStarts() = default;
+  double limit() const { return limit_; }
+  Index operator()(double x) const { return starts_[static_cast<std::size_t>(x * kCellsPerUnit)]; }
 
  private:
-  static constexpr double kCellsPerUnit = 2.0;
-  Index n_top_;
-  std::vector<Index> starts_;  // 0: not computed yet
+  explicit MillerStarts(Index n_top)
+      : starts_(static_cast<std::size_t>(std::max(kHankelThreshold, static_cast<double>(n_top)) *
+                                         kCellsPerUnit)) {
+    for (std::size_t cell = 0; cell < starts_.size(); ++cell)
+      starts_[cell] = miller_start(n_top, static_cast<double>(cell + 1) / kCellsPerUnit);
+    limit_ = static_cast<double>(starts_.size()) / kCellsPerUnit;
+  }
+  std::vector<Index> starts_;
+  double limit_ = 0.0;
 };
 
 // Collects the backward recurrence into out[0..n_max]. A value stored before r rescalings is
@@ -362,7 +394,7 @@ class MillerStarts {
 class StoreAll {
  public:
   StoreAll() = default;
-  StoreAll(double* out, Index n_max) : out_(out), n_max_(n_max) {}
+  StoreAll(Row out, Index n_max) : out_(out), n_max_(n_max) {}
   Index n_max() const { return n_max_; }
   void put(Index n, double v) { out_[n] = v; }
   // Values at indices above n were stored before this rescaling.
@@ -396,7 +428,7 @@ class StoreAll {
 
  private:
   static constexpr int kKept = 4;
-  double* out_ = nullptr;
+  Row out_;
   Index n_max_ = 0;
   std::array<Index, kKept> events_{};
   int count_ = 0;
@@ -508,7 +540,7 @@ inline double series_term(Index n, double t, double q) {
 // forward values at n_fwd - 1 and n_fwd by least squares (two consecutive orders cannot both be
 // near a zero).
 template <class Start>
-void from_j0_j1(Index top, double x, double jm, double jc, double* out, Start&& start) {
+void from_j0_j1(Index top, double x, double jm, double jc, Row out, Start&& start) {
   out[0] = jm;
   if (top == 0) return;
   out[1] = jc;
@@ -524,7 +556,7 @@ void from_j0_j1(Index top, double x, double jm, double jc, double* out, Start&& 
 // One argument, all orders 0..n_max into out (x >= 0 finite). start(n_top, x) gives Miller's start
 // order.
 template <class Start>
-void all_orders(Index n_max, double x, double* out, Start&& start) {
+void all_orders(Index n_max, double x, Row out, Start&& start) {
   if (x < kSeriesLimit) {
     const double q = 0.25 * x * x;
     const double half_x = 0.5 * x;
@@ -538,7 +570,7 @@ void all_orders(Index n_max, double x, double* out, Start&& start) {
   Index top = n_max;
   if (n_max > kLongOrderRange && static_cast<double>(n_max) > x) {
     const Index z = first_zero_order(n_max, x);
-    std::fill(out + z, out + n_max + 1, 0.0);
+    for (Index n = z; n <= n_max; ++n) out[n] = 0.0;
     top = z - 1;
   }
   if (x < kHankelThreshold) {
@@ -554,7 +586,7 @@ void all_orders(Index n_max, double x, double* out, Start&& start) {
   from_j0_j1(top, x, j0, j1, out, start);
 }
 
-inline void all_orders(Index n_max, double x, double* out) {
+inline void all_orders(Index n_max, double x, Row out) {
   all_orders(n_max, x, out, [](Index n_top, double v) { return miller_start(n_top, v); });
 }
 
@@ -587,126 +619,133 @@ double one_order(Index n, double x) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Several arguments at once (BesselTable).
+// Several arguments at once (BesselTable), in vectors V of kLanes<V> arguments.
 
-// Hankel arguments are processed in blocks of kHankelChunks pairs: first J_0, J_1 for the whole
+// Hankel arguments are processed in blocks of kHankelChunks vectors: first J_0, J_1 for the whole
 // block, then the recurrences. Each stage is a loop of independent iterations, so that the
-// processor overlaps the long dependency chains of several pairs.
+// processor overlaps the long dependency chains of several vectors.
 constexpr int kHankelChunks = 4;
 
-// J_0 and J_1 for chunks <= kHankelChunks pairs of x in [kHankelThreshold, kSinCosLimit).
-void hankel_block(const std::array<Vec2, kHankelChunks>& x, int chunks,
-                  std::array<Vec2, kHankelChunks>& jm, std::array<Vec2, kHankelChunks>& jc) {
+template <class V>
+using Chunks = std::array<V, kHankelChunks>;
+
+// J_0 and J_1 for chunks <= kHankelChunks vectors of x in [kHankelThreshold, kSinCosLimit).
+template <class V>
+inline void hankel_block(const Chunks<V>& x, int chunks, Chunks<V>& jm, Chunks<V>& jc) {
   for (int c = 0; c < chunks; ++c) {
-    Vec2 sn;
-    Vec2 cs;
+    V sn;
+    V cs;
     sincos_reduced(x[c], sn, cs);
-    hankel_j0_j1(x[c], std::min(x[c][0], x[c][1]), sn, cs, jm[c], jc[c]);
+    double x_min = x[c][0];
+    for (int l = 1; l < kLanes<V>; ++l) x_min = std::min(x_min, x[c][l]);
+    hankel_j0_j1(x[c], x_min, sn, cs, jm[c], jc[c]);
   }
 }
 
-// Orders 0..n_max <= min x from hankel_block's J_0, J_1 into rows out[2 c], out[2 c + 1].
-void forward_block(Index n_max, const std::array<Vec2, kHankelChunks>& x, int chunks,
-                   std::array<Vec2, kHankelChunks>& jm, std::array<Vec2, kHankelChunks>& jc,
-                   double* const* out) {
+// Orders 0..n_max <= min x from hankel_block's J_0, J_1 into rows out[kLanes c + l].
+template <class V>
+inline void forward_block(Index n_max, const Chunks<V>& x, int chunks, Chunks<V>& jm, Chunks<V>& jc,
+                          const Row* out) {
+  constexpr int L = kLanes<V>;
   for (int c = 0; c < chunks; ++c) {
-    double* const a = out[2 * c];
-    double* const b = out[2 * c + 1];
-    a[0] = jm[c][0];
-    b[0] = jm[c][1];
+    const Row* rows = out + L * c;
+    for (int l = 0; l < L; ++l) rows[l][0] = jm[c][l];
     if (n_max == 0) continue;
-    a[1] = jc[c][0];
-    b[1] = jc[c][1];
-    forward(lane_constants<Vec2>().two / x[c], jm[c], jc[c], n_max, [a, b](Index n, const Vec2& v) {
-      a[n] = v[0];
-      b[n] = v[1];
+    for (int l = 0; l < L; ++l) rows[l][1] = jc[c][l];
+    forward(lane_constants<V>().two / x[c], jm[c], jc[c], n_max, [rows](Index n, const V& v) {
+      for (int l = 0; l < L; ++l) rows[l][n] = v[l];
     });
   }
 }
 
-// Four x in [kSeriesLimit, kHankelThreshold), n_max <= kLongOrderRange, one even start order m
-// valid for all: the recurrence of backward() in four lanes (two Vec2 chains, which hides the
-// latency of each), each lane rescaled on its own.
-void miller_group(Index n_max, const std::array<double, 4>& x, Index m, double* const* out) {
-  const LaneConstants<Vec2>& K = lane_constants<Vec2>();
-  const Vec2 tx_a = K.two / Vec2{x[0], x[1]};
-  const Vec2 tx_b = K.two / Vec2{x[2], x[3]};
-  Vec2 fp_a{};
-  Vec2 fp_b{};
-  Vec2 fc_a = K.one;
-  Vec2 fc_b = K.one;
-  Vec2 even_a = K.one;  // f_M + f_{M-2} + ... + f_k
-  Vec2 even_b = K.one;
+// 2 kLanes<V> arguments x in [kSeriesLimit, kHankelThreshold), n_max <= kLongOrderRange, one even
+// start order m valid for all: the recurrence of backward() in two chains of vectors (which hides
+// the latency of each), each lane rescaled on its own. The values of orders <= n_max stay in
+// vectors until the normalisation, which is one vector product per order unless a lane was
+// rescaled (tiny x), when the per-lane bookkeeping of StoreAll takes over.
+template <class V>
+inline void miller_group(Index n_max, const double* x, Index m, const Row* out) {
+  constexpr int L = kLanes<V>;
+  constexpr int kChains = 2;
+  const LaneConstants<V>& K = lane_constants<V>();
+  V tx[kChains];
+  V fp[kChains];
+  V fc[kChains];
+  V even[kChains];  // f_M + f_{M-2} + ... + f_k
+  V peak[kChains];
+  for (int c = 0; c < kChains; ++c) {
+    V xs;
+    for (int l = 0; l < L; ++l) xs[l] = x[L * c + l];
+    tx[c] = K.two / xs;
+    fp[c] = V{};
+    fc[c] = K.one;
+    even[c] = K.one;
+    peak[c] = V{};
+  }
+  std::array<std::array<V, kLongOrderRange + 2>, kChains> kept;  // f_n for n <= n_max
+  std::unique_ptr<std::array<StoreAll, kChains * L>> sinks;      // made at the first rescaling
   // Overflow is checked every kCheckEvery double steps on the running sum of f^2 (which may reach
   // +inf): growth per double step is at most (2M/x)^2 < 2^45, so |f| stays below
   // kBig 2^(45 kCheckEvery) = 2^810.
   constexpr int kCheckEvery = 8;
-  Vec2 peak_a{};
-  Vec2 peak_b{};
+  const V limit = K.one * (kBig * kBig);
   int since_check = 0;
-  std::array<StoreAll, 4> sinks;
-  for (int l = 0; l < 4; ++l) sinks[l] = StoreAll(out[l], n_max);
-  Vec2 kk = K.one * static_cast<double>(m);
+  V kk = K.one * static_cast<double>(m);
   for (Index k = m; k >= 2;) {
-    const Vec2 kk1 = kk - K.one;
-    const Vec2 ck_a = kk * tx_a;
-    const Vec2 ck_b = kk * tx_b;
-    const Vec2 ck1_a = kk1 * tx_a;
-    const Vec2 ck1_b = kk1 * tx_b;
-    const Vec2 a_a = ck1_a * ck_a - K.one;
-    const Vec2 a_b = ck1_b * ck_b - K.one;
-    const Vec2 f1_a = ck_a * fc_a - fp_a;
-    const Vec2 f1_b = ck_b * fc_b - fp_b;
-    const Vec2 f2_a = a_a * fc_a - ck1_a * fp_a;
-    const Vec2 f2_b = a_b * fc_b - ck1_b * fp_b;
-    fp_a = f1_a;
-    fp_b = f1_b;
-    fc_a = f2_a;
-    fc_b = f2_b;
-    even_a += f2_a;
-    even_b += f2_b;
-    peak_a += f1_a * f1_a + f2_a * f2_a;
-    peak_b += f1_b * f1_b + f2_b * f2_b;
+    const V kk1 = kk - K.one;
+    for (int c = 0; c < kChains; ++c) {
+      const V ck = kk * tx[c];
+      const V ck1 = kk1 * tx[c];
+      const V a = ck1 * ck - K.one;
+      const V f1 = ck * fc[c] - fp[c];
+      const V f2 = a * fc[c] - ck1 * fp[c];
+      fp[c] = f1;
+      fc[c] = f2;
+      even[c] += f2;
+      peak[c] += f1 * f1 + f2 * f2;
+    }
     kk -= K.two;
     k -= 2;
     if (++since_check == kCheckEvery) {
       since_check = 0;
-      const double limit = kBig * kBig;
-      if (peak_a[0] > limit || peak_a[1] > limit || peak_b[0] > limit || peak_b[1] > limit) {
-        for (int l = 0; l < 4; ++l) {
-          Vec2& fp = l < 2 ? fp_a : fp_b;
-          Vec2& fc = l < 2 ? fc_a : fc_b;
-          Vec2& even = l < 2 ? even_a : even_b;
-          const Vec2& peak = l < 2 ? peak_a : peak_b;
-          if (peak[l % 2] > limit) {
-            fp[l % 2] *= kSmall;
-            fc[l % 2] *= kSmall;
-            even[l % 2] *= kSmall;
-            sinks[l].rescaled(k + 1);
-          }
+      for (int c = 0; c < kChains; ++c) {
+        const auto over = peak[c] > limit;  // all ones in lanes past the limit
+        bool any = false;
+        for (int l = 0; l < L; ++l) any = any || over[l] != 0;
+        peak[c] = V{};
+        if (!any) continue;
+        if (!sinks) {
+          sinks = std::make_unique<std::array<StoreAll, kChains * L>>();
+          for (int l = 0; l < kChains * L; ++l) (*sinks)[l] = StoreAll(out[l], n_max);
         }
+        const V scale = over ? K.one * kSmall : K.one;
+        fp[c] *= scale;
+        fc[c] *= scale;
+        even[c] *= scale;
+        for (int l = 0; l < L; ++l)
+          if (over[l] != 0) (*sinks)[L * c + l].rescaled(k + 1);
       }
-      peak_a = Vec2{};
-      peak_b = Vec2{};
     }
-    if (k + 1 <= n_max) {
-      out[0][k + 1] = fp_a[0];
-      out[1][k + 1] = fp_a[1];
-      out[2][k + 1] = fp_b[0];
-      out[3][k + 1] = fp_b[1];
-    }
-    if (k <= n_max) {
-      out[0][k] = fc_a[0];
-      out[1][k] = fc_a[1];
-      out[2][k] = fc_b[0];
-      out[3][k] = fc_b[1];
-    }
+    if (k + 1 <= n_max)
+      for (int c = 0; c < kChains; ++c) kept[c][k + 1] = fp[c];
+    if (k <= n_max)
+      for (int c = 0; c < kChains; ++c) kept[c][k] = fc[c];
   }
   // J_0 + 2 sum J_2k = 1 with fc = f_0 counted once.
-  sinks[0].finish(0, 1.0 / (2.0 * even_a[0] - fc_a[0]));
-  sinks[1].finish(0, 1.0 / (2.0 * even_a[1] - fc_a[1]));
-  sinks[2].finish(0, 1.0 / (2.0 * even_b[0] - fc_b[0]));
-  sinks[3].finish(0, 1.0 / (2.0 * even_b[1] - fc_b[1]));
+  for (int c = 0; c < kChains; ++c) {
+    const V norm = K.one / (K.two * even[c] - fc[c]);
+    const Row* rows = out + L * c;
+    if (!sinks) {
+      for (Index n = 0; n <= n_max; ++n) {
+        const V v = kept[c][n] * norm;
+        for (int l = 0; l < L; ++l) rows[l][n] = v[l];
+      }
+      continue;
+    }
+    for (Index n = 0; n <= n_max; ++n)
+      for (int l = 0; l < L; ++l) rows[l][n] = kept[c][n][l];
+    for (int l = 0; l < L; ++l) (*sinks)[L * c + l].finish(0, norm[l]);
+  }
 }
 
 // Indices of arguments of one regime, gathered until there is one per lane. The lanes are loaded
@@ -723,6 +762,110 @@ struct Group {
   }
 };
 
+// The table's rows J_0..J_n_max(|x_i|) at base + i stride, regime by regime: arguments wait in a
+// group of their regime until it is full (Hankel arguments with all orders below x; Hankel
+// arguments with orders above x, vector J_0, J_1, then one by one; Miller arguments).
+template <class V>
+inline void fill_rows(Index n_max, const double* arguments, std::size_t count, double* base,
+                      std::size_t argument_stride, std::size_t order_stride,
+                      const MillerStarts& starts) {
+  constexpr int L = kLanes<V>;
+  auto row = [=](std::size_t i) { return Row{base + i * argument_stride, order_stride}; };
+  const bool group_miller = n_max <= kLongOrderRange;
+  auto start = [&starts, group_miller, n_max](Index n_top, double x) {
+    return group_miller && n_top == n_max && x < starts.limit() ? starts(x)
+                                                                : miller_start(n_top, x);
+  };
+  Group<L * kHankelChunks> hankel;
+  Group<L * kHankelChunks> hankel_tail;
+  Group<2 * L> miller;
+  auto run_hankel = [&](Group<L * kHankelChunks>& group, bool tail, int chunks) {
+    Chunks<V> v;
+    std::array<Row, L * kHankelChunks> out;
+    for (int c = 0; c < chunks; ++c)
+      for (int l = 0; l < L; ++l) {
+        const std::size_t i = group.index[L * c + l];
+        v[c][l] = std::abs(arguments[i]);
+        out[L * c + l] = row(i);
+      }
+    Chunks<V> jm;
+    Chunks<V> jc;
+    hankel_block(v, chunks, jm, jc);
+    if (!tail) {
+      forward_block(n_max, v, chunks, jm, jc, out.data());
+      return;
+    }
+    for (int c = 0; c < chunks; ++c)
+      for (int l = 0; l < L; ++l)
+        from_j0_j1(n_max, v[c][l], jm[c][l], jc[c][l], out[L * c + l], start);
+  };
+  auto flush_hankel = [&](Group<L * kHankelChunks>& group, bool tail) {
+    if (group.size >= L) run_hankel(group, tail, group.size / L);
+    for (int g = group.size - group.size % L; g < group.size; ++g) {
+      const std::size_t i = group.index[g];
+      all_orders(n_max, std::abs(arguments[i]), row(i), start);
+    }
+    group.size = 0;
+  };
+  for (std::size_t i = 0; i < count; ++i) {
+    const double x = std::abs(arguments[i]);
+    if (x >= kHankelThreshold && x < kSinCosLimit && static_cast<double>(n_max) <= x) {
+      if (hankel.add(i)) flush_hankel(hankel, false);
+    } else if (x >= kHankelThreshold && x < kSinCosLimit && group_miller) {
+      if (hankel_tail.add(i)) flush_hankel(hankel_tail, true);
+    } else if (group_miller && x >= kSeriesLimit && x < kHankelThreshold) {
+      if (miller.add(i)) {
+        std::array<double, 2 * L> v;
+        std::array<Row, 2 * L> out;
+        double x_max = 0.0;
+        for (int l = 0; l < 2 * L; ++l) {
+          v[l] = std::abs(arguments[miller.index[l]]);
+          out[l] = row(miller.index[l]);
+          x_max = std::max(x_max, v[l]);
+        }
+        miller_group<V>(n_max, v.data(), starts(x_max), out.data());
+        miller.size = 0;
+      }
+    } else {
+      all_orders(n_max, x, row(i), start);
+    }
+  }
+  flush_hankel(hankel, false);
+  flush_hankel(hankel_tail, true);
+  for (int l = 0; l < miller.size; ++l) {
+    const std::size_t i = miller.index[l];
+    all_orders(n_max, std::abs(arguments[i]), row(i), start);
+  }
+}
+
+}  // namespace
+
+// The table kernels are built for several instruction sets (AVX-512, AVX2+FMA, baseline x86-64)
+// in four-lane vectors, the loader picking one (GNU ifunc, GCC only: clang rejects the four-lane
+// helpers' calling convention in a baseline build, so it gets two-lane vectors). `flatten`
+// inlines every helper into each version, so that none runs as a baseline out-of-line copy.
+#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && !defined(__clang__) && \
+    !defined(KINERR_NO_MULTIVERSIONING)
+namespace detail {
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"), flatten)) void
+fill_bessel_rows(Index n_max, const double* arguments, std::size_t count, double* base,
+                 std::size_t argument_stride, std::size_t order_stride,
+                 const MillerStarts& starts) {
+  fill_rows<Vec4>(n_max, arguments, count, base, argument_stride, order_stride, starts);
+}
+}  // namespace detail
+#else
+namespace detail {
+void fill_bessel_rows(Index n_max, const double* arguments, std::size_t count, double* base,
+                      std::size_t argument_stride, std::size_t order_stride,
+                      const MillerStarts& starts) {
+  fill_rows<Vec2>(n_max, arguments, count, base, argument_stride, order_stride, starts);
+}
+}  // namespace detail
+#endif
+
+namespace {
+
 // ---------------------------------------------------------------------------------------------
 
 void check_argument(double x, const char* field) {
@@ -734,8 +877,20 @@ void check_order(int max_order) {
 }
 
 // J_n(-x) = (-1)^n J_n(x).
-void flip_odd(Index n_max, double* out) {
+void flip_odd(Index n_max, Row out) {
   for (Index n = 1; n <= n_max; n += 2) out[n] = -out[n];
+}
+
+// J_n(x_i) for n <= max_order into base[i argument_stride + n order_stride] (arguments checked).
+void fill_table(Index max_order, std::span<const double> arguments, double* base,
+                std::size_t argument_stride, std::size_t order_stride) {
+  static const MillerStarts kNoStarts;  // long order ranges compute each start on its own
+  detail::fill_bessel_rows(
+      max_order, arguments.data(), arguments.size(), base, argument_stride, order_stride,
+      max_order <= kLongOrderRange ? MillerStarts::shared(max_order) : kNoStarts);
+  for (std::size_t i = 0; i < arguments.size(); ++i)
+    if (std::signbit(arguments[i]))
+      flip_odd(max_order, Row{base + i * argument_stride, order_stride});
 }
 
 }  // namespace
@@ -745,8 +900,8 @@ void bessel_j_orders(int max_order, double x, std::span<double> out) {
   check_argument(x, "x");
   if (out.size() < static_cast<std::size_t>(max_order) + 1)
     throw InvalidInput("out", "must hold max_order + 1 values");
-  all_orders(max_order, std::abs(x), out.data());
-  if (std::signbit(x)) flip_odd(max_order, out.data());
+  all_orders(max_order, std::abs(x), Row{out.data(), 1});
+  if (std::signbit(x)) flip_odd(max_order, Row{out.data(), 1});
 }
 
 double bessel_j(int n, double x) {
@@ -768,79 +923,17 @@ BesselTable::BesselTable(int max_order, std::span<const double> arguments) {
   count_ = arguments.size();
   values_.resize(count_ * stride);
 
-  const Index n_max = max_order;
-  double* const base = values_.data();
-  auto row = [base, stride](std::size_t i) { return base + i * stride; };
-  const bool group_miller = n_max <= kLongOrderRange;
-  MillerStarts starts(group_miller ? n_max : 0);
-  auto start = [&starts, group_miller, n_max](Index n_top, double x) {
-    return group_miller && n_top == n_max && x < starts.limit() ? starts(x)
-                                                                : miller_start(n_top, x);
-  };
-  // Arguments wait in a group of their regime until it is full: Hankel arguments with all orders
-  // below x, Hankel arguments with orders above x (vector J_0, J_1, then one by one), Miller.
-  Group<2 * kHankelChunks> hankel;
-  Group<2 * kHankelChunks> hankel_tail;
-  Group<4> miller;
-  auto run_hankel = [&](Group<2 * kHankelChunks>& group, bool tail, int chunks) {
-    std::array<Vec2, kHankelChunks> v;
-    std::array<double*, 2 * kHankelChunks> out;
-    for (int c = 0; c < chunks; ++c) {
-      const std::size_t i0 = group.index[2 * c];
-      const std::size_t i1 = group.index[2 * c + 1];
-      v[c] = Vec2{std::abs(arguments[i0]), std::abs(arguments[i1])};
-      out[2 * c] = row(i0);
-      out[2 * c + 1] = row(i1);
-    }
-    std::array<Vec2, kHankelChunks> jm;
-    std::array<Vec2, kHankelChunks> jc;
-    hankel_block(v, chunks, jm, jc);
-    if (!tail) {
-      forward_block(n_max, v, chunks, jm, jc, out.data());
-      return;
-    }
-    for (int c = 0; c < chunks; ++c)
-      for (int l = 0; l < 2; ++l)
-        from_j0_j1(n_max, v[c][l], jm[c][l], jc[c][l], out[2 * c + l], start);
-  };
-  auto flush_hankel = [&](Group<2 * kHankelChunks>& group, bool tail) {
-    if (group.size >= 2) run_hankel(group, tail, group.size / 2);
-    if (group.size % 2 == 1) {
-      const std::size_t i = group.index[group.size - 1];
-      all_orders(n_max, std::abs(arguments[i]), row(i), start);
-    }
-    group.size = 0;
-  };
-  for (std::size_t i = 0; i < count_; ++i) {
-    const double x = std::abs(arguments[i]);
-    if (x >= kHankelThreshold && x < kSinCosLimit && static_cast<double>(n_max) <= x) {
-      if (hankel.add(i)) flush_hankel(hankel, false);
-    } else if (x >= kHankelThreshold && x < kSinCosLimit && group_miller) {
-      if (hankel_tail.add(i)) flush_hankel(hankel_tail, true);
-    } else if (group_miller && x >= kSeriesLimit && x < kHankelThreshold) {
-      if (miller.add(i)) {
-        std::array<double, 4> v;
-        std::array<double*, 4> out;
-        for (int l = 0; l < 4; ++l) {
-          v[l] = std::abs(arguments[miller.index[l]]);
-          out[l] = row(miller.index[l]);
-        }
-        const double x_max = std::max(std::max(v[0], v[1]), std::max(v[2], v[3]));
-        miller_group(n_max, v, starts(x_max), out.data());
-        miller.size = 0;
-      }
-    } else {
-      all_orders(n_max, x, row(i), start);
-    }
-  }
-  flush_hankel(hankel, false);
-  flush_hankel(hankel_tail, true);
-  for (int l = 0; l < miller.size; ++l) {
-    const std::size_t i = miller.index[l];
-    all_orders(n_max, std::abs(arguments[i]), row(i), start);
-  }
-  for (std::size_t i = 0; i < count_; ++i)
-    if (std::signbit(arguments[i])) flip_odd(n_max, row(i));
+  fill_table(max_order, arguments, values_.data(), stride, 1);
+}
+
+void bessel_j_order_major(int max_order, std::span<const double> arguments, std::span<double> out) {
+  check_order(max_order);
+  for (const double x : arguments) check_argument(x, "arguments");
+  const std::size_t count = arguments.size();
+  const std::size_t orders = static_cast<std::size_t>(max_order) + 1;
+  if (count != 0 && orders > out.size() / count)
+    throw InvalidInput("out", "must hold (max_order + 1) * arguments.size() values");
+  fill_table(max_order, arguments, out.data(), 1, count);
 }
 
 }  // namespace kinerr

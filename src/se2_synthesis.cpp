@@ -39,8 +39,21 @@ std::vector<double> equispaced_barycentric_weights(int q) {
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
+namespace {
+// The grid's description without its values (a grid from make_polar_grid holds zeros already).
+GridDensity without_values(const GridDensity& grid) {
+  GridDensity out;
+  out.kind = grid.kind;
+  out.axes = grid.axes;
+  out.method = grid.method;
+  out.sampling = grid.sampling;
+  out.parameters = grid.parameters;
+  return out;
+}
+}  // namespace
+
 SE2PolarSynthesis::SE2PolarSynthesis(const SE2SpectrumPlan& plan, const GridDensity& polar_grid)
-    : template_(polar_grid),
+    : template_(without_values(polar_grid)),
       band_limit_(plan.band_limit()),
       node_count_(plan.node_count()),
       threads_(plan.threads()) {
@@ -51,7 +64,6 @@ SE2PolarSynthesis::SE2PolarSynthesis(const SE2SpectrumPlan& plan, const GridDens
   r_axis.validate();
   phi_axis.validate();
   if (r_axis.start < 0.0) throw InvalidInput("grid.r.start", "must be >= 0");
-  template_.values.clear();
   radius_count_ = r_axis.count;
 
   const std::size_t orders = static_cast<std::size_t>(band_limit_) + 1;
@@ -59,15 +71,16 @@ SE2PolarSynthesis::SE2PolarSynthesis(const SE2SpectrumPlan& plan, const GridDens
     throw ResourceLimit("polar synthesis: (M + 1) x radii x nodes is too large");
   weighted_bessel_.resize(orders * radius_count_ * node_count_);
   const std::vector<double>& mu = plan.quadrature().weights;
-  // One radius at a time: its Bessel table (argument-major) is scattered into the order-major
-  // layout while it is still in cache.
+  // One radius at a time: its Bessel values go straight into the order-major layout, then get
+  // their weights while still in cache.
   detail::parallel_for(radius_count_, threads_, [&](std::size_t j) {
     std::vector<double> arguments(node_count_);
     for (std::size_t k = 0; k < node_count_; ++k) arguments[k] = r_axis.value(j) * plan.node(k);
-    const BesselTable bessel(band_limit_, arguments);
+    double* block = weighted_bessel_.data() + j * orders * node_count_;
+    bessel_j_order_major(band_limit_, arguments, std::span<double>(block, orders * node_count_));
     for (std::size_t n = 0; n < orders; ++n) {
-      double* row = weighted_bessel_.data() + (j * orders + n) * node_count_;
-      for (std::size_t k = 0; k < node_count_; ++k) row[k] = mu[k] * bessel.at(k, static_cast<int>(n));
+      double* row = block + n * node_count_;
+      for (std::size_t k = 0; k < node_count_; ++k) row[k] *= mu[k];
     }
   });
 
@@ -122,7 +135,8 @@ void SE2PolarSynthesis::execute(const Eigen::MatrixXcd& position_row, GridDensit
       position_row.cols() != 2 * band_limit_ + 1)
     throw InvalidInput("position_row", "shape does not match the synthesis plan");
   if (out.kind != template_.kind || out.axes != template_.axes || out.values.size() != out.size())
-    throw InvalidInput("out", "must be a density on this plan's polar grid, with its values allocated");
+    throw InvalidInput("out",
+                       "must be a density on this plan's polar grid, with its values allocated");
   const std::size_t orders = static_cast<std::size_t>(band_limit_) + 1;
   const std::size_t terms = 2 * orders - 1;
   const std::size_t phi_count = template_.axes[1].count;
@@ -131,7 +145,8 @@ void SE2PolarSynthesis::execute(const Eigen::MatrixXcd& position_row, GridDensit
   std::vector<double> row_re(orders * node_count_), row_im(orders * node_count_);
   for (std::size_t n = 0; n < orders; ++n)
     for (std::size_t k = 0; k < node_count_; ++k) {
-      const cd v = position_row(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(n) + band_limit_);
+      const cd v =
+          position_row(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(n) + band_limit_);
       row_re[n * node_count_ + k] = v.real();
       row_im[n * node_count_ + k] = v.imag();
     }
@@ -146,15 +161,20 @@ void SE2PolarSynthesis::execute(const Eigen::MatrixXcd& position_row, GridDensit
   constexpr std::size_t kRadiusBlock = 8;
   const std::size_t blocks = (radius_count_ + kRadiusBlock - 1) / kRadiusBlock;
   detail::parallel_for(blocks, threads_, [&](std::size_t block) {
-    std::vector<double> scratch(2 * orders + terms + 4 * reps);
-    double* re = scratch.data();
-    double* im = re + orders;
-    double* group_coefficients = im + orders;  // Re a_n and Im a_n in the basis rows' order
+    std::vector<double> scratch(2 * kRadiusBlock * orders + terms + 4 * reps);
+    double* block_re = scratch.data();
+    double* block_im = block_re + kRadiusBlock * orders;
+    double* group_coefficients = block_im + kRadiusBlock * orders;  // Re/Im a_n, basis rows' order
     double* partial = group_coefficients + terms;
-    const std::size_t j_end = std::min(radius_count_, (block + 1) * kRadiusBlock);
-    for (std::size_t j = block * kRadiusBlock; j < j_end; ++j) {
-      detail::dot2_rows(weighted_bessel_.data() + j * orders * node_count_, row_re.data(), row_im.data(),
-                        orders, node_count_, re, im);
+    const std::size_t j_begin = block * kRadiusBlock;
+    const std::size_t j_end = std::min(radius_count_, j_begin + kRadiusBlock);
+    const std::size_t radius_stride = orders * node_count_;
+    detail::dot2_rows_radii(weighted_bessel_.data() + j_begin * radius_stride, radius_stride,
+                            j_end - j_begin, row_re.data(), row_im.data(), orders, node_count_,
+                            block_re, block_im);
+    for (std::size_t j = j_begin; j < j_end; ++j) {
+      const double* re = block_re + (j - j_begin) * orders;
+      const double* im = block_im + (j - j_begin) * orders;
       for (std::size_t n = 0; n < orders; ++n) {
         const cd a = order_factor[n] * cd(re[n], im[n]);
         group_coefficients[cos_row_[n]] = a.real();
@@ -163,7 +183,8 @@ void SE2PolarSynthesis::execute(const Eigen::MatrixXcd& position_row, GridDensit
       // Partial sums over the four groups at the representative angles, then every image with
       // its signs: the mirror phi -> -phi flips the sines, the half turn the odd orders.
       for (int g = 0; g < 4; ++g)
-        detail::combine_rows(group_coefficients + group_begin_[g], group_begin_[g + 1] - group_begin_[g],
+        detail::combine_rows(group_coefficients + group_begin_[g],
+                             group_begin_[g + 1] - group_begin_[g],
                              angular_.data() + group_begin_[g] * reps, reps, reps,
                              partial + static_cast<std::size_t>(g) * reps);
       double* values = out.values.data() + j * phi_count;
@@ -183,9 +204,11 @@ void SE2PolarSynthesis::execute(const Eigen::MatrixXcd& position_row, GridDensit
       double* mirror_out = values + (phi_count - q);  // -phi_i at mirror_out[-i] (i + q > 0)
       double* turned_out = values + (half - q);       // pi - phi_i at turned_out[-i]
       for (std::size_t i = q == 0 ? 1 : 0; i < reps; ++i)
-        mirror_out[-static_cast<std::ptrdiff_t>(i)] = (cos_even[i] + cos_odd[i]) - (sin_even[i] + sin_odd[i]);
+        mirror_out[-static_cast<std::ptrdiff_t>(i)] =
+            (cos_even[i] + cos_odd[i]) - (sin_even[i] + sin_odd[i]);
       for (std::size_t i = 0; i < reps; ++i)
-        turned_out[-static_cast<std::ptrdiff_t>(i)] = (cos_even[i] - cos_odd[i]) - (sin_even[i] - sin_odd[i]);
+        turned_out[-static_cast<std::ptrdiff_t>(i)] =
+            (cos_even[i] - cos_odd[i]) - (sin_even[i] - sin_odd[i]);
       for (std::size_t i = 0; i < reps; ++i)
         values[half + i] = (cos_even[i] - cos_odd[i]) + (sin_even[i] - sin_odd[i]);
       for (std::size_t i = 0; i < reps; ++i)
@@ -205,7 +228,8 @@ SE2RadialTable::SE2RadialTable(const RadialQuadrature& quadrature,
       coefficients_(coefficients),
       orders_(std::move(orders)),
       r_max_(r_max) {
-  if (!std::isfinite(r_max) || !(r_max > 0.0)) throw InvalidInput("r_max", "must be finite and > 0");
+  if (!std::isfinite(r_max) || !(r_max > 0.0))
+    throw InvalidInput("r_max", "must be finite and > 0");
   if (coefficients.rows() != static_cast<Eigen::Index>(nodes_.size()) ||
       coefficients.cols() != static_cast<Eigen::Index>(orders_.size()))
     throw InvalidInput("coefficients", "must have one row per node and one column per order");
@@ -238,7 +262,8 @@ void SE2RadialTable::direct(double r, std::complex<double>* out) const {
       const int o = orders_[c];
       const double j = o >= 0 ? bessel[static_cast<std::size_t>(o)]
                               : parity(o) * bessel[static_cast<std::size_t>(-o)];
-      out[c] += (weights_[k] * j) * coefficients_(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(c));
+      out[c] += (weights_[k] * j) *
+                coefficients_(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(c));
     }
   }
 }
@@ -353,7 +378,8 @@ GridDensity orientation_marginal(std::span<const std::complex<double>> coefficie
     const double theta = out.axes[0].value(l);
     double sum = 0.0;
     for (int n = -band; n <= band; ++n)
-      sum += (coefficients[static_cast<std::size_t>(n + band)] * std::polar(1.0, -n * theta)).real();
+      sum +=
+          (coefficients[static_cast<std::size_t>(n + band)] * std::polar(1.0, -n * theta)).real();
     out.values[l] = sum / (2 * pi);
   }
   out.method = "fourier";
@@ -369,7 +395,8 @@ GridDensity full_density(const SE2SpectrumPlan& plan, std::span<const Eigen::Mat
     throw InvalidInput("spectrum", "needs one matrix per node of the plan");
   const int band = plan.band_limit(), d = plan.dimension();
   for (const auto& m : spectrum)
-    if (m.rows() != d || m.cols() != d) throw InvalidInput("spectrum", "matrix size does not match the plan");
+    if (m.rows() != d || m.cols() != d)
+      throw InvalidInput("spectrum", "matrix size does not match the plan");
 
   // Columns (m, n) with Bessel order m - n: G_mn(r) = int f^_mn(p) i^(m-n) J_{m-n}(p r) p dp.
   Eigen::MatrixXcd coefficients(static_cast<Eigen::Index>(spectrum.size()), d * d);
@@ -379,14 +406,16 @@ GridDensity full_density(const SE2SpectrumPlan& plan, std::span<const Eigen::Mat
       const int c = (m + band) * d + (n + band);
       orders[static_cast<std::size_t>(c)] = m - n;
       for (std::size_t k = 0; k < spectrum.size(); ++k)
-        coefficients(static_cast<Eigen::Index>(k), c) = i_power(m - n) * spectrum[k](m + band, n + band);
+        coefficients(static_cast<Eigen::Index>(k), c) =
+            i_power(m - n) * spectrum[k](m + band, n + band);
     }
   GridDensity out = xytheta_grid;
   out.allocate();
   const Axis &x_axis = out.axes[0], &y_axis = out.axes[1], &t_axis = out.axes[2];
   double r_max = 0.0;
   for (double x : {x_axis.value(0), x_axis.value(x_axis.count - 1)})
-    for (double y : {y_axis.value(0), y_axis.value(y_axis.count - 1)}) r_max = std::max(r_max, std::hypot(x, y));
+    for (double y : {y_axis.value(0), y_axis.value(y_axis.count - 1)})
+      r_max = std::max(r_max, std::hypot(x, y));
   const SE2RadialTable table(plan.quadrature(), coefficients, orders, std::max(r_max, 1e-12),
                              plan.threads());
 
@@ -396,17 +425,20 @@ GridDensity full_density(const SE2SpectrumPlan& plan, std::span<const Eigen::Mat
     for (int m = -band; m <= band; ++m)
       theta_phase(static_cast<Eigen::Index>(l), m + band) = std::polar(1.0, -m * t_axis.value(l));
   detail::parallel_for(x_axis.count, plan.threads(), [&](std::size_t i) {
-    std::vector<cd> g(static_cast<std::size_t>(d * d)), phi_phase(static_cast<std::size_t>(2 * d - 1));
+    std::vector<cd> g(static_cast<std::size_t>(d * d)),
+        phi_phase(static_cast<std::size_t>(2 * d - 1));
     Eigen::VectorXcd h(d);
     for (std::size_t j = 0; j < y_axis.count; ++j) {
       const double x = x_axis.value(i), y = y_axis.value(j);
       table.evaluate(std::hypot(x, y), g.data());
       const double phi = std::atan2(y, x);
-      for (int k = -(d - 1); k <= d - 1; ++k) phi_phase[static_cast<std::size_t>(k + d - 1)] = std::polar(1.0, -k * phi);
+      for (int k = -(d - 1); k <= d - 1; ++k)
+        phi_phase[static_cast<std::size_t>(k + d - 1)] = std::polar(1.0, -k * phi);
       for (int m = -band; m <= band; ++m) {
         cd sum = 0.0;
         for (int n = -band; n <= band; ++n)
-          sum += phi_phase[static_cast<std::size_t>(n - m + d - 1)] * g[static_cast<std::size_t>((m + band) * d + n + band)];
+          sum += phi_phase[static_cast<std::size_t>(n - m + d - 1)] *
+                 g[static_cast<std::size_t>((m + band) * d + n + band)];
         h(m + band) = sum;
       }
       const Eigen::VectorXcd per_theta = theta_phase * h;

@@ -76,6 +76,49 @@ void dot2_rows(const double* rows, const double* a, const double* b, std::size_t
 }
 
 KINERR_MULTIVERSION
+void dot2_rows_radii(const double* rows, std::size_t radius_stride, std::size_t radii,
+                     const double* a, const double* b, std::size_t row_count, std::size_t count,
+                     double* out_a, double* out_b) {
+  // Four radii per pass: each coefficient vector is loaded once for four table rows, so the
+  // coefficients' traffic is a quarter of the table's instead of twice it. A last pass with
+  // fewer radii repeats its last one and drops the copies, so every radius is summed alike.
+  for (std::size_t j = 0; j < radii; j += 4) {
+    const std::size_t here = std::min<std::size_t>(4, radii - j);
+    const double* r[4];
+    for (std::size_t q = 0; q < 4; ++q) r[q] = rows + (j + std::min(q, here - 1)) * radius_stride;
+    for (std::size_t n = 0; n < row_count; ++n) {
+      const std::size_t base = n * count;
+      v4d sa0{}, sa1{}, sa2{}, sa3{}, sb0{}, sb1{}, sb2{}, sb3{};
+      std::size_t k = 0;
+      for (; k + 4 <= count; k += 4) {
+        const v4d va = KINERR_LOAD4(a + base + k), vb = KINERR_LOAD4(b + base + k);
+        const v4d t0 = KINERR_LOAD4(r[0] + base + k), t1 = KINERR_LOAD4(r[1] + base + k),
+                  t2 = KINERR_LOAD4(r[2] + base + k), t3 = KINERR_LOAD4(r[3] + base + k);
+        sa0 += t0 * va;
+        sb0 += t0 * vb;
+        sa1 += t1 * va;
+        sb1 += t1 * vb;
+        sa2 += t2 * va;
+        sb2 += t2 * vb;
+        sa3 += t3 * va;
+        sb3 += t3 * vb;
+      }
+      double sums[8] = {lane_sum(sa0), lane_sum(sb0), lane_sum(sa1), lane_sum(sb1),
+                        lane_sum(sa2), lane_sum(sb2), lane_sum(sa3), lane_sum(sb3)};
+      for (; k < count; ++k)
+        for (std::size_t q = 0; q < 4; ++q) {
+          sums[2 * q] += r[q][base + k] * a[base + k];
+          sums[2 * q + 1] += r[q][base + k] * b[base + k];
+        }
+      for (std::size_t q = 0; q < here; ++q) {
+        out_a[(j + q) * row_count + n] = sums[2 * q];
+        out_b[(j + q) * row_count + n] = sums[2 * q + 1];
+      }
+    }
+  }
+}
+
+KINERR_MULTIVERSION
 void combine_rows(const double* coefficients, std::size_t terms, const double* basis,
                   std::size_t stride, std::size_t count, double* out) {
   // 32 outputs at a time in eight registers (eight independent chains), one broadcast

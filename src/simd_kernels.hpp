@@ -17,6 +17,13 @@ namespace kinerr::detail {
 void dot2_rows(const double* rows, const double* a, const double* b, std::size_t row_count,
                std::size_t count, double* out_a, double* out_b);
 
+/// dot2_rows for `radii` consecutive blocks of rows (block j at rows + j radius_stride), sharing
+/// a and b; block j's sums go to out_a/out_b + j row_count. Four blocks at a time, each summed
+/// in the same order whatever its neighbours.
+void dot2_rows_radii(const double* rows, std::size_t radius_stride, std::size_t radii,
+                     const double* a, const double* b, std::size_t row_count, std::size_t count,
+                     double* out_a, double* out_b);
+
 /// out[l] = sum_c coefficients[c] basis[c * stride + l] for l < count, c < terms.
 void combine_rows(const double* coefficients, std::size_t terms, const double* basis,
                   std::size_t stride, std::size_t count, double* out);

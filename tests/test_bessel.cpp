@@ -307,10 +307,13 @@ TEST(BesselIdentities, NegativeOrdersAndArguments) {
   }
 }
 
-// The table evaluates arguments in vector groups with a shared start order; the single-argument
-// routine uses each argument's own. Both carry the errors above; they agree to a few ulps of the
-// envelope (measured 1.7e-15).
-constexpr double kTableConsistencyTolerance = 5e-15;
+// The table evaluates arguments in vector groups with a shared start order, in a build that may
+// contract a * b + c into fused multiply-adds (its AVX2 and AVX-512 versions); the single-argument
+// routine uses each argument's own start order and plain scalar arithmetic. Both carry the errors
+// above, so they differ by the two rounding histories: measured 2.4e-15 up to order 41 and 8.2e-15
+// at order 300 (long forward recurrences up to x ~ n, the "transition" regime, where each alone
+// is within 1.6e-14 of mpmath). The tolerance is that transition-regime error.
+constexpr double kTableConsistencyTolerance = 1.6e-14;
 
 TEST(BesselTable, AgreesWithSingleArgumentRoutine) {
   std::vector<double> xs = random_arguments(1500, 4242);

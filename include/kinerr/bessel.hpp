@@ -60,6 +60,14 @@ void bessel_j_orders(int max_order, double x, std::span<double> out);
 /// @throws InvalidInput if x is not finite.
 double bessel_j(int n, double x);
 
+/// The table of BesselTable in order-major layout, written into the caller's memory:
+/// out[n * arguments.size() + i] = J_n(x_i) for n = 0..max_order (the same values as
+/// BesselTable(max_order, arguments).at(i, n), bit for bit). For consumers that sum over the
+/// arguments order by order (the polar synthesis), without a transposed copy.
+/// @throws InvalidInput if max_order < 0, an argument is not finite, or out holds fewer than
+/// (max_order + 1) * arguments.size() values.
+void bessel_j_order_major(int max_order, std::span<const double> arguments, std::span<double> out);
+
 /// J_n(x_i) for all n = 0..max_order and all arguments x_i, computed once and reused
 /// (plan/execute: build the table when the grid is planned, read it on every execution).
 /// Storage is argument-major: at(i, n) = data()[i * (max_order + 1) + n]. Arguments in the same
