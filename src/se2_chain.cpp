@@ -84,7 +84,11 @@ class JointRotation final : public SE2Factor {
   void apply_right_nodes(const SE2SpectrumPlan& plan, std::size_t, Eigen::MatrixXcd& rows) const override {
     const int m = plan.band_limit();
     const auto c = coefficients_.get(m, [this](int n) { return orientation_coefficient(n); });
-    for (int n = -m; n <= m; ++n) rows.col(n + m) *= (*c)[static_cast<std::size_t>(n + m)];
+    const auto nodes = static_cast<std::size_t>(rows.rows());
+    for (int n = -m; n <= m; ++n) {
+      const cd f = (*c)[static_cast<std::size_t>(n + m)];
+      detail::scale_complex(reinterpret_cast<double*>(rows.col(n + m).data()), nodes, f.real(), f.imag());
+    }
   }
   double row_cost(const SE2SpectrumPlan& plan) const override { return 2.0 * plan.dimension(); }
   cd orientation_coefficient(int n) const override {
@@ -197,23 +201,15 @@ class FixedTransform final : public SE2Factor {
     for (int c = lo; c <= hi; ++c) {
       if (!live[static_cast<std::size_t>(c)]) continue;
       const cd beta = (*betas)[static_cast<std::size_t>(c)];
-      double* r_col = re.data() + static_cast<std::size_t>(c) * nodes;
-      double* i_col = im.data() + static_cast<std::size_t>(c) * nodes;
-      const cd* column = rows.col(c).data();
-      for (std::size_t i = 0; i < nodes; ++i) {  // v * beta, written out: no NaN/Inf recovery branch
-        const double v_re = column[i].real(), v_im = column[i].imag();
-        r_col[i] = v_re * beta.real() - v_im * beta.imag();
-        i_col[i] = v_re * beta.imag() + v_im * beta.real();
-      }
+      detail::scale_complex_split(reinterpret_cast<const double*>(rows.col(c).data()), nodes, beta.real(),
+                                  beta.imag(), re.data() + static_cast<std::size_t>(c) * nodes,
+                                  im.data() + static_cast<std::size_t>(c) * nodes);
     }
     bool symmetric = lo + hi == 2 * band;
-    for (int n = 1; symmetric && n <= hi - band; ++n) {
-      const double sign = n % 2 ? -1.0 : 1.0;
-      for (std::size_t i = 0; i < nodes && symmetric; ++i) {
-        const cd plus = rows(static_cast<Eigen::Index>(i), band + n), minus = rows(static_cast<Eigen::Index>(i), band - n);
-        symmetric = minus.real() == sign * plus.real() && minus.imag() == -sign * plus.imag();
-      }
-    }
+    for (int n = 1; symmetric && n <= hi - band; ++n)
+      symmetric = detail::is_mirror_complex(reinterpret_cast<const double*>(rows.col(band + n).data()), nodes,
+                                            n % 2 ? -1.0 : 1.0,
+                                            reinterpret_cast<const double*>(rows.col(band - n).data()));
     const int out_lo = std::max(0, lo - width), out_hi = std::min(d - 1, hi + width);
     rows.leftCols(out_lo).setZero();
     rows.rightCols(d - 1 - out_hi).setZero();
@@ -223,21 +219,14 @@ class FixedTransform final : public SE2Factor {
                     out_hi, sum_re.data(), sum_im.data());
     for (int c_out = first; c_out <= out_hi; ++c_out) {
       const cd scale = (*scales)[static_cast<std::size_t>(c_out)];
-      const double* r_col = sum_re.data() + static_cast<std::size_t>(c_out) * nodes;
-      const double* i_col = sum_im.data() + static_cast<std::size_t>(c_out) * nodes;
-      cd* column = rows.col(c_out).data();
-      for (std::size_t i = 0; i < nodes; ++i)
-        column[i] = cd(r_col[i] * scale.real() - i_col[i] * scale.imag(),
-                       r_col[i] * scale.imag() + i_col[i] * scale.real());
+      detail::scale_complex_join(sum_re.data() + static_cast<std::size_t>(c_out) * nodes,
+                                 sum_im.data() + static_cast<std::size_t>(c_out) * nodes, nodes, scale.real(),
+                                 scale.imag(), reinterpret_cast<double*>(rows.col(c_out).data()));
     }
     if (symmetric)
-      for (int n = 1; n <= out_hi - band; ++n) {
-        const double sign = n % 2 ? -1.0 : 1.0;
-        for (std::size_t i = 0; i < nodes; ++i) {
-          const cd v = rows(static_cast<Eigen::Index>(i), band + n);
-          rows(static_cast<Eigen::Index>(i), band - n) = cd(sign * v.real(), -sign * v.imag());
-        }
-      }
+      for (int n = 1; n <= out_hi - band; ++n)
+        detail::mirror_complex(reinterpret_cast<const double*>(rows.col(band + n).data()), nodes,
+                               n % 2 ? -1.0 : 1.0, reinterpret_cast<double*>(rows.col(band - n).data()));
   }
   double row_cost(const SE2SpectrumPlan& plan) const override {
     const double d = plan.dimension();

@@ -146,6 +146,54 @@ void combine_rows(const double* coefficients, std::size_t terms, const double* b
   }
 }
 
+// The complex scalings below are plain loops over real and imaginary parts: the vectoriser turns
+// them into the interleaving shuffles of each instruction set (and std::complex's product, which
+// checks for NaN/Inf recovery, is avoided).
+KINERR_MULTIVERSION
+void scale_complex(double* data, std::size_t count, double factor_re, double factor_im) {
+  for (std::size_t i = 0; i < count; ++i) {
+    const double re = data[2 * i], im = data[2 * i + 1];
+    data[2 * i] = re * factor_re - im * factor_im;
+    data[2 * i + 1] = re * factor_im + im * factor_re;
+  }
+}
+
+KINERR_MULTIVERSION
+void scale_complex_split(const double* in, std::size_t count, double factor_re, double factor_im,
+                         double* out_re, double* out_im) {
+  for (std::size_t i = 0; i < count; ++i) {
+    const double re = in[2 * i], im = in[2 * i + 1];
+    out_re[i] = re * factor_re - im * factor_im;
+    out_im[i] = re * factor_im + im * factor_re;
+  }
+}
+
+KINERR_MULTIVERSION
+void scale_complex_join(const double* in_re, const double* in_im, std::size_t count,
+                        double factor_re, double factor_im, double* out) {
+  for (std::size_t i = 0; i < count; ++i) {
+    out[2 * i] = in_re[i] * factor_re - in_im[i] * factor_im;
+    out[2 * i + 1] = in_re[i] * factor_im + in_im[i] * factor_re;
+  }
+}
+
+KINERR_MULTIVERSION
+void mirror_complex(const double* in, std::size_t count, double sign, double* out) {
+  for (std::size_t i = 0; i < count; ++i) {
+    out[2 * i] = sign * in[2 * i];
+    out[2 * i + 1] = -sign * in[2 * i + 1];
+  }
+}
+
+KINERR_MULTIVERSION
+bool is_mirror_complex(const double* in, std::size_t count, double sign, const double* other) {
+  // No early exit: the comparison of a whole column vectorises, and columns are short.
+  bool equal = true;
+  for (std::size_t i = 0; i < count; ++i)
+    equal &= (other[2 * i] == sign * in[2 * i]) & (other[2 * i + 1] == -sign * in[2 * i + 1]);
+  return equal;
+}
+
 KINERR_MULTIVERSION
 void banded_toeplitz(const double* re, const double* im, const std::vector<char>& live, int lo,
                      int hi, int width, const double* bessel, std::size_t stride, int band,
@@ -164,7 +212,12 @@ void banded_toeplitz(const double* re, const double* im, const std::vector<char>
   std::vector<int> active;
   for (int c = lo; c <= hi; ++c)
     if (live[static_cast<std::size_t>(c)]) active.push_back(c);
-  for (int c0 = first; c0 <= last; c0 += kOutputs) {
+  for (int c_next = first; c_next <= last; c_next += kOutputs) {
+    // A last group of fewer than four outputs moves back to end at `last`: it recomputes a few
+    // outputs of the group before, bit for bit (the sums only gain exact zeros from the columns
+    // outside each output's band), instead of taking the scalar path below.
+    const int c0 = last - c_next + 1 < kOutputs && last - first + 1 >= kOutputs ? last - kOutputs + 1
+                                                                                 : c_next;
     const int outputs = std::min(kOutputs, last - c0 + 1);
     const int m_lo = c0 - width, m_hi = c0 + outputs - 1 + width;
     const auto begin = std::lower_bound(active.begin(), active.end(), m_lo);

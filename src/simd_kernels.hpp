@@ -28,6 +28,23 @@ void dot2_rows_radii(const double* rows, std::size_t radius_stride, std::size_t 
 void combine_rows(const double* coefficients, std::size_t terms, const double* basis,
                   std::size_t stride, std::size_t count, double* out);
 
+/// data[i] *= factor for i < count, complex values stored as (re, im) pairs.
+void scale_complex(double* data, std::size_t count, double factor_re, double factor_im);
+
+/// out_re[i] + i out_im[i] = in[i] * factor (in as (re, im) pairs).
+void scale_complex_split(const double* in, std::size_t count, double factor_re, double factor_im,
+                         double* out_re, double* out_im);
+
+/// out[i] = (in_re[i] + i in_im[i]) * factor (out as (re, im) pairs).
+void scale_complex_join(const double* in_re, const double* in_im, std::size_t count,
+                        double factor_re, double factor_im, double* out);
+
+/// out[i] = sign * conj(in[i]) (both as (re, im) pairs): the mirror v_{-n} = (-1)^n conj(v_n).
+void mirror_complex(const double* in, std::size_t count, double sign, double* out);
+
+/// True if other[i] == sign * conj(in[i]) for every i < count, exactly.
+bool is_mirror_complex(const double* in, std::size_t count, double sign, const double* other);
+
 /// sum_re/im(i, c_out) = sum over live c with |c - c_out| <= width of re/im(i, c) J_{c - c_out}(i)
 /// for c_out = first..last (column-major, `nodes` rows; J column j + 2 band at bessel +
 /// (j + 2 band) stride). Four output columns and four nodes at a time, so that the partial sums
