@@ -27,10 +27,9 @@ add_library(kinerr
   se2_tool_frame.cpp
 )
 add_library(kinerr::kinerr ALIAS kinerr)
-# The Bessel kernels take square roots of positive values only (no errno needed) and are
-# written in explicit vectors; GCC 12's loop vectoriser crashes on their per-lane loops in the
-# AVX builds (internal compiler error), and has nothing to add there.
-set_source_files_properties(bessel.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-tree-loop-vectorize")
+# The Bessel kernels take square roots of positive values only: without errno, sqrt stays one
+# instruction.
+set_source_files_properties(bessel.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 if(KINERR_ENABLE_OPENMP)
   find_package(OpenMP REQUIRED)
   target_link_libraries(kinerr PRIVATE OpenMP::OpenMP_CXX)

@@ -17,6 +17,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -643,18 +644,36 @@ inline void hankel_block(const Chunks<V>& x, int chunks, Chunks<V>& jm, Chunks<V
 }
 
 // Orders 0..n_max <= min x from hankel_block's J_0, J_1 into rows out[kLanes c + l].
+// One vector's lanes into their rows at order n: a single vector store when the rows are
+// neighbours in an order-major table (consecutive arguments, the usual case), else lane by lane.
+template <class V>
+inline bool packed_rows(const Row* rows) {
+  bool packed = true;
+  for (int l = 1; l < kLanes<V>; ++l)
+    packed = packed && rows[l].p == rows[0].p + l && rows[l].stride == rows[0].stride;
+  return packed;
+}
+template <class V>
+inline void store_lanes(const Row* rows, bool packed, Index n, const V& v) {
+  if (packed) {
+    std::memcpy(&rows[0][n], &v, sizeof v);
+  } else {
+    for (int l = 0; l < kLanes<V>; ++l) rows[l][n] = v[l];
+  }
+}
+
 template <class V>
 inline void forward_block(Index n_max, const Chunks<V>& x, int chunks, Chunks<V>& jm, Chunks<V>& jc,
                           const Row* out) {
   constexpr int L = kLanes<V>;
   for (int c = 0; c < chunks; ++c) {
     const Row* rows = out + L * c;
-    for (int l = 0; l < L; ++l) rows[l][0] = jm[c][l];
+    const bool packed = packed_rows<V>(rows);
+    store_lanes(rows, packed, 0, jm[c]);
     if (n_max == 0) continue;
-    for (int l = 0; l < L; ++l) rows[l][1] = jc[c][l];
-    forward(lane_constants<V>().two / x[c], jm[c], jc[c], n_max, [rows](Index n, const V& v) {
-      for (int l = 0; l < L; ++l) rows[l][n] = v[l];
-    });
+    store_lanes(rows, packed, 1, jc[c]);
+    forward(lane_constants<V>().two / x[c], jm[c], jc[c], n_max,
+            [rows, packed](Index n, const V& v) { store_lanes(rows, packed, n, v); });
   }
 }
 
@@ -736,10 +755,8 @@ inline void miller_group(Index n_max, const double* x, Index m, const Row* out) 
     const V norm = K.one / (K.two * even[c] - fc[c]);
     const Row* rows = out + L * c;
     if (!sinks) {
-      for (Index n = 0; n <= n_max; ++n) {
-        const V v = kept[c][n] * norm;
-        for (int l = 0; l < L; ++l) rows[l][n] = v[l];
-      }
+      const bool packed = packed_rows<V>(rows);
+      for (Index n = 0; n <= n_max; ++n) store_lanes(rows, packed, n, V(kept[c][n] * norm));
       continue;
     }
     for (Index n = 0; n <= n_max; ++n)
@@ -847,7 +864,8 @@ inline void fill_rows(Index n_max, const double* arguments, std::size_t count, d
 #if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && !defined(__clang__) && \
     !defined(KINERR_NO_MULTIVERSIONING)
 namespace detail {
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"), flatten)) void
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"), flatten,
+               optimize("no-tree-loop-vectorize"))) void
 fill_bessel_rows(Index n_max, const double* arguments, std::size_t count, double* base,
                  std::size_t argument_stride, std::size_t order_stride,
                  const MillerStarts& starts) {
@@ -881,13 +899,27 @@ void flip_odd(Index n_max, Row out) {
   for (Index n = 1; n <= n_max; n += 2) out[n] = -out[n];
 }
 
-// J_n(x_i) for n <= max_order into base[i argument_stride + n order_stride] (arguments checked).
-void fill_table(Index max_order, std::span<const double> arguments, double* base,
+// Throws unless every argument is finite; true if any has its sign bit set. One branch-free
+// pass, as the table's arguments are checked on every plan.
+bool check_arguments(std::span<const double> arguments) {
+  bool finite = true;
+  bool negative = false;
+  for (const double x : arguments) {
+    finite &= std::isfinite(x);
+    negative |= std::signbit(x);
+  }
+  if (!finite) throw InvalidInput("arguments", "must be finite");
+  return negative;
+}
+
+// J_n(x_i) for n <= max_order into base[i argument_stride + n order_stride].
+void fill_table(Index max_order, std::span<const double> arguments, bool any_negative, double* base,
                 std::size_t argument_stride, std::size_t order_stride) {
   static const MillerStarts kNoStarts;  // long order ranges compute each start on its own
   detail::fill_bessel_rows(
       max_order, arguments.data(), arguments.size(), base, argument_stride, order_stride,
       max_order <= kLongOrderRange ? MillerStarts::shared(max_order) : kNoStarts);
+  if (!any_negative) return;
   for (std::size_t i = 0; i < arguments.size(); ++i)
     if (std::signbit(arguments[i]))
       flip_odd(max_order, Row{base + i * argument_stride, order_stride});
@@ -915,7 +947,7 @@ double bessel_j(int n, double x) {
 
 BesselTable::BesselTable(int max_order, std::span<const double> arguments) {
   check_order(max_order);
-  for (const double x : arguments) check_argument(x, "arguments");
+  const bool any_negative = check_arguments(arguments);
   const std::size_t stride = static_cast<std::size_t>(max_order) + 1;
   if (!arguments.empty() && stride > values_.max_size() / arguments.size())
     throw ResourceLimit("BesselTable: (max_order + 1) * number of arguments is too large");
@@ -923,17 +955,17 @@ BesselTable::BesselTable(int max_order, std::span<const double> arguments) {
   count_ = arguments.size();
   values_.resize(count_ * stride);
 
-  fill_table(max_order, arguments, values_.data(), stride, 1);
+  fill_table(max_order, arguments, any_negative, values_.data(), stride, 1);
 }
 
 void bessel_j_order_major(int max_order, std::span<const double> arguments, std::span<double> out) {
   check_order(max_order);
-  for (const double x : arguments) check_argument(x, "arguments");
+  const bool any_negative = check_arguments(arguments);
   const std::size_t count = arguments.size();
   const std::size_t orders = static_cast<std::size_t>(max_order) + 1;
   if (count != 0 && orders > out.size() / count)
     throw InvalidInput("out", "must hold (max_order + 1) * arguments.size() values");
-  fill_table(max_order, arguments, out.data(), 1, count);
+  fill_table(max_order, arguments, any_negative, out.data(), 1, count);
 }
 
 }  // namespace kinerr

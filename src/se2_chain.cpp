@@ -73,7 +73,8 @@ class JointRotation final : public SE2Factor {
     }
     return values;
   }
-  void fourier_matrix(const SE2SpectrumPlan& plan, std::size_t, Eigen::MatrixXcd& out) const override {
+  void fourier_matrix(const SE2SpectrumPlan& plan, std::size_t,
+                      Eigen::MatrixXcd& out) const override {
     const int m = plan.band_limit();
     out.setZero(plan.dimension(), plan.dimension());
     for (int n = -m; n <= m; ++n) out(n + m, n + m) = orientation_coefficient(n);
@@ -81,13 +82,15 @@ class JointRotation final : public SE2Factor {
   void apply_right(const SE2SpectrumPlan& plan, Eigen::MatrixXcd& rows) const override {
     apply_right_nodes(plan, 0, rows);
   }
-  void apply_right_nodes(const SE2SpectrumPlan& plan, std::size_t, Eigen::MatrixXcd& rows) const override {
+  void apply_right_nodes(const SE2SpectrumPlan& plan, std::size_t,
+                         Eigen::MatrixXcd& rows) const override {
     const int m = plan.band_limit();
     const auto c = coefficients_.get(m, [this](int n) { return orientation_coefficient(n); });
     const auto nodes = static_cast<std::size_t>(rows.rows());
     for (int n = -m; n <= m; ++n) {
       const cd f = (*c)[static_cast<std::size_t>(n + m)];
-      detail::scale_complex(reinterpret_cast<double*>(rows.col(n + m).data()), nodes, f.real(), f.imag());
+      detail::scale_complex(reinterpret_cast<double*>(rows.col(n + m).data()), nodes, f.real(),
+                            f.imag());
     }
   }
   double row_cost(const SE2SpectrumPlan& plan) const override { return 2.0 * plan.dimension(); }
@@ -101,8 +104,9 @@ class JointRotation final : public SE2Factor {
     if (!model_) return "joint;" + exact_text({nominal_angle_}) + "exact";
     const cd c1 = model_->fourier_coefficient(1), c2 = model_->fourier_coefficient(2),
              c3 = model_->fourier_coefficient(3);
-    return "joint;" + exact_text({nominal_angle_, c1.real(), c1.imag(), c2.real(), c2.imag(),
-                                  c3.real(), c3.imag()}) +
+    return "joint;" +
+           exact_text(
+               {nominal_angle_, c1.real(), c1.imag(), c2.real(), c2.imag(), c3.real(), c3.imag()}) +
            model_->describe().dump();
   }
   TranslationMoments translation_moments() const override { return {}; }  // t = 0
@@ -132,7 +136,8 @@ class FixedTransform final : public SE2Factor {
   bool deterministic() const override { return true; }
   std::vector<WeightedPose> enumerate(int) const override { return {{h_, 1.0}}; }
 
-  void fourier_matrix(const SE2SpectrumPlan& plan, std::size_t k, Eigen::MatrixXcd& out) const override {
+  void fourier_matrix(const SE2SpectrumPlan& plan, std::size_t k,
+                      Eigen::MatrixXcd& out) const override {
     // entry(m, n) = beta_m J_{m-n}(p r) alpha^{-n}; see apply_right().
     const int band = plan.band_limit();
     const BesselTable& bessel = plan.translation_bessel(r_);
@@ -154,7 +159,8 @@ class FixedTransform final : public SE2Factor {
   void apply_right_nodes(const SE2SpectrumPlan& plan, std::size_t first_node,
                          Eigen::MatrixXcd& rows) const override {
     // entry(m, n) = (-i)^(m-n) e^{-i (m-n) phi} e^{i m theta} J_{m-n}(p r)
-    //             = beta_m J_{m-n}(p r) alpha^{-n},  alpha = -i e^{-i phi},  beta_m = alpha^m e^{i m theta},
+    //             = beta_m J_{m-n}(p r) alpha^{-n},  alpha = -i e^{-i phi},  beta_m = alpha^m e^{i
+    //             m theta},
     // so v F = ((v .* beta) J_toeplitz) .* alpha^{-n}: a real Toeplitz product per node between
     // two diagonal scalings, done column by column over the block's nodes at once. Two bands
     // keep it short: orders |m - n| beyond the block's translation bandwidth have
@@ -190,9 +196,11 @@ class FixedTransform final : public SE2Factor {
     const Eigen::MatrixXd& bessel = plan.translation_bessel_signed(r_);  // column j + 2M: J_j
     const auto stride = static_cast<std::size_t>(bessel.rows());
     const double* bessel_block = bessel.data() + first_node;
-    // alpha = e^{-i (phi + pi/2)}: beta_m = e^{i m (theta - phi - pi/2)}, alpha^{-n} = e^{i n (phi + pi/2)}.
+    // alpha = e^{-i (phi + pi/2)}: beta_m = e^{i m (theta - phi - pi/2)}, alpha^{-n} = e^{i n (phi
+    // + pi/2)}.
     const double turn = phi_ + 0.5 * std::numbers::pi;
-    const auto betas = beta_.get(band, [&](int m) { return std::polar(1.0, m * (h_.theta() - turn)); });
+    const auto betas =
+        beta_.get(band, [&](int m) { return std::polar(1.0, m * (h_.theta() - turn)); });
     const auto scales = scale_.get(band, [&](int n) { return std::polar(1.0, n * turn); });
     // Left uninitialised: only live columns of re/im are read, and every output column of
     // sum_re/sum_im from `first` to `out_hi` is written before it is read.
@@ -201,32 +209,35 @@ class FixedTransform final : public SE2Factor {
     for (int c = lo; c <= hi; ++c) {
       if (!live[static_cast<std::size_t>(c)]) continue;
       const cd beta = (*betas)[static_cast<std::size_t>(c)];
-      detail::scale_complex_split(reinterpret_cast<const double*>(rows.col(c).data()), nodes, beta.real(),
-                                  beta.imag(), re.data() + static_cast<std::size_t>(c) * nodes,
+      detail::scale_complex_split(reinterpret_cast<const double*>(rows.col(c).data()), nodes,
+                                  beta.real(), beta.imag(),
+                                  re.data() + static_cast<std::size_t>(c) * nodes,
                                   im.data() + static_cast<std::size_t>(c) * nodes);
     }
     bool symmetric = lo + hi == 2 * band;
     for (int n = 1; symmetric && n <= hi - band; ++n)
-      symmetric = detail::is_mirror_complex(reinterpret_cast<const double*>(rows.col(band + n).data()), nodes,
-                                            n % 2 ? -1.0 : 1.0,
-                                            reinterpret_cast<const double*>(rows.col(band - n).data()));
+      symmetric = detail::is_mirror_complex(
+          reinterpret_cast<const double*>(rows.col(band + n).data()), nodes, n % 2 ? -1.0 : 1.0,
+          reinterpret_cast<const double*>(rows.col(band - n).data()));
     const int out_lo = std::max(0, lo - width), out_hi = std::min(d - 1, hi + width);
     rows.leftCols(out_lo).setZero();
     rows.rightCols(d - 1 - out_hi).setZero();
     const int first = symmetric ? std::max(out_lo, band) : out_lo;
     Scratch sum_re(re.size()), sum_im(re.size());
-    detail::banded_toeplitz(re.data(), im.data(), live, lo, hi, width, bessel_block, stride, band, nodes, first,
-                    out_hi, sum_re.data(), sum_im.data());
+    detail::banded_toeplitz(re.data(), im.data(), live, lo, hi, width, bessel_block, stride, band,
+                            nodes, first, out_hi, sum_re.data(), sum_im.data());
     for (int c_out = first; c_out <= out_hi; ++c_out) {
       const cd scale = (*scales)[static_cast<std::size_t>(c_out)];
       detail::scale_complex_join(sum_re.data() + static_cast<std::size_t>(c_out) * nodes,
-                                 sum_im.data() + static_cast<std::size_t>(c_out) * nodes, nodes, scale.real(),
-                                 scale.imag(), reinterpret_cast<double*>(rows.col(c_out).data()));
+                                 sum_im.data() + static_cast<std::size_t>(c_out) * nodes, nodes,
+                                 scale.real(), scale.imag(),
+                                 reinterpret_cast<double*>(rows.col(c_out).data()));
     }
     if (symmetric)
       for (int n = 1; n <= out_hi - band; ++n)
         detail::mirror_complex(reinterpret_cast<const double*>(rows.col(band + n).data()), nodes,
-                               n % 2 ? -1.0 : 1.0, reinterpret_cast<double*>(rows.col(band - n).data()));
+                               n % 2 ? -1.0 : 1.0,
+                               reinterpret_cast<double*>(rows.col(band - n).data()));
   }
   double row_cost(const SE2SpectrumPlan& plan) const override {
     const double d = plan.dimension();
@@ -299,7 +310,8 @@ void SE2Chain::validate() const {
 
 SE2 SE2Chain::nominal_end_pose() const {
   SE2 g = base;
-  for (const auto& link : links) g = g * SE2::rotation(link.nominal_angle) * SE2::translation(link.length, 0.0);
+  for (const auto& link : links)
+    g = g * SE2::rotation(link.nominal_angle) * SE2::translation(link.length, 0.0);
   return g * tool;
 }
 
@@ -339,7 +351,8 @@ SE2Chain paper_chain(double sigma2, int link_count) {
   if (link_count < 1) throw InvalidInput("link_count", "must be at least 1");
   SE2Chain chain;
   auto joint = std::make_shared<WrappedNormal>(WrappedNormal::paper_eq9(sigma2));
-  for (int i = 0; i < link_count; ++i) chain.links.push_back({1.0, std::numbers::pi / 6.0, joint, nullptr, nullptr});
+  for (int i = 0; i < link_count; ++i)
+    chain.links.push_back({1.0, std::numbers::pi / 6.0, joint, nullptr, nullptr});
   return chain;
 }
 
@@ -354,7 +367,8 @@ std::vector<SE2FactorPtr> factorize(const SE2Chain& chain) {
     else if (link.length != 0.0)
       factors.push_back(make_fixed_transform(SE2::translation(link.length, 0.0)));
     if (link.end_frame_error)
-      for (auto& f : make_frame_error_factors(*link.end_frame_error)) factors.push_back(std::move(f));
+      for (auto& f : make_frame_error_factors(*link.end_frame_error))
+        factors.push_back(std::move(f));
   }
   if (!is_identity(chain.tool)) factors.push_back(make_fixed_transform(chain.tool));
   return factors;

@@ -69,19 +69,17 @@ SE2PolarSynthesis::SE2PolarSynthesis(const SE2SpectrumPlan& plan, const GridDens
   const std::size_t orders = static_cast<std::size_t>(band_limit_) + 1;
   if (node_count_ != 0 && radius_count_ > std::vector<double>().max_size() / orders / node_count_)
     throw ResourceLimit("polar synthesis: (M + 1) x radii x nodes is too large");
-  weighted_bessel_.resize(orders * radius_count_ * node_count_);
-  const std::vector<double>& mu = plan.quadrature().weights;
-  // One radius at a time: its Bessel values go straight into the order-major layout, then get
-  // their weights while still in cache.
+  bessel_.resize(orders * radius_count_ * node_count_);
+  weights_ = plan.quadrature().weights;
+  // One radius at a time, its Bessel values straight into the order-major layout. The weights
+  // mu_k go with the position row in execute() (11 x 300 products a call instead of a pass over
+  // the whole table here).
   detail::parallel_for(radius_count_, threads_, [&](std::size_t j) {
     std::vector<double> arguments(node_count_);
     for (std::size_t k = 0; k < node_count_; ++k) arguments[k] = r_axis.value(j) * plan.node(k);
-    double* block = weighted_bessel_.data() + j * orders * node_count_;
-    bessel_j_order_major(band_limit_, arguments, std::span<double>(block, orders * node_count_));
-    for (std::size_t n = 0; n < orders; ++n) {
-      double* row = block + n * node_count_;
-      for (std::size_t k = 0; k < node_count_; ++k) row[k] *= mu[k];
-    }
+    bessel_j_order_major(
+        band_limit_, arguments,
+        std::span<double>(bessel_.data() + j * orders * node_count_, orders * node_count_));
   });
 
   plan_angular_symmetry(phi_axis);
@@ -141,15 +139,15 @@ void SE2PolarSynthesis::execute(const Eigen::MatrixXcd& position_row, GridDensit
   const std::size_t terms = 2 * orders - 1;
   const std::size_t phi_count = template_.axes[1].count;
   const std::size_t reps = representative_count_;
-  // f^_0n(p_k) for n = 0..M, order-major, split into real and imaginary parts.
+  // mu_k f^_0n(p_k) for n = 0..M, order-major, split into real and imaginary parts.
   std::vector<double> row_re(orders * node_count_), row_im(orders * node_count_);
-  for (std::size_t n = 0; n < orders; ++n)
+  for (std::size_t n = 0; n < orders; ++n) {
+    const cd* column = position_row.col(static_cast<Eigen::Index>(n) + band_limit_).data();
     for (std::size_t k = 0; k < node_count_; ++k) {
-      const cd v =
-          position_row(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(n) + band_limit_);
-      row_re[n * node_count_ + k] = v.real();
-      row_im[n * node_count_ + k] = v.imag();
+      row_re[n * node_count_ + k] = weights_[k] * column[k].real();
+      row_im[n * node_count_ + k] = weights_[k] * column[k].imag();
     }
+  }
   // Coefficients i^(-n) (-1)^n, in the order of the angular basis rows.
   std::vector<cd> order_factor(orders);
   for (std::size_t n = 0; n < orders; ++n)
@@ -169,7 +167,7 @@ void SE2PolarSynthesis::execute(const Eigen::MatrixXcd& position_row, GridDensit
     const std::size_t j_begin = block * kRadiusBlock;
     const std::size_t j_end = std::min(radius_count_, j_begin + kRadiusBlock);
     const std::size_t radius_stride = orders * node_count_;
-    detail::dot2_rows_radii(weighted_bessel_.data() + j_begin * radius_stride, radius_stride,
+    detail::dot2_rows_radii(bessel_.data() + j_begin * radius_stride, radius_stride,
                             j_end - j_begin, row_re.data(), row_im.data(), orders, node_count_,
                             block_re, block_im);
     for (std::size_t j = j_begin; j < j_end; ++j) {

@@ -216,8 +216,8 @@ void banded_toeplitz(const double* re, const double* im, const std::vector<char>
     // A last group of fewer than four outputs moves back to end at `last`: it recomputes a few
     // outputs of the group before, bit for bit (the sums only gain exact zeros from the columns
     // outside each output's band), instead of taking the scalar path below.
-    const int c0 = last - c_next + 1 < kOutputs && last - first + 1 >= kOutputs ? last - kOutputs + 1
-                                                                                 : c_next;
+    const int c0 =
+        last - c_next + 1 < kOutputs && last - first + 1 >= kOutputs ? last - kOutputs + 1 : c_next;
     const int outputs = std::min(kOutputs, last - c0 + 1);
     const int m_lo = c0 - width, m_hi = c0 + outputs - 1 + width;
     const auto begin = std::lower_bound(active.begin(), active.end(), m_lo);

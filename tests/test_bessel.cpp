@@ -32,6 +32,7 @@
 namespace {
 
 using kinerr::bessel_j;
+using kinerr::bessel_j_order_major;
 using kinerr::bessel_j_orders;
 using kinerr::BesselTable;
 
@@ -351,6 +352,23 @@ TEST(BesselTable, DefaultAndEmpty) {
   EXPECT_EQ(empty.max_order(), 12);
 }
 
+// The order-major layout holds the table's values, bit for bit, for every regime and both signs
+// (the same kernels write both; only the addresses differ).
+TEST(BesselTable, OrderMajorLayoutHoldsTheSameValues) {
+  std::vector<double> xs = random_arguments(700, 99);
+  for (int i = 0; i < 300; ++i) xs.push_back((i * 37 % 300) * 0.64);
+  for (const double x : {0.0, -0.0, 1e-300, -0x1p-14, 24.999, -25.0, 1e12}) xs.push_back(x);
+  for (const int top : {0, 10, 41, 300}) {
+    const BesselTable table(top, xs);
+    std::vector<double> order_major(static_cast<std::size_t>(top + 1) * xs.size(), std::nan(""));
+    bessel_j_order_major(top, xs, order_major);
+    for (std::size_t i = 0; i < xs.size(); ++i)
+      for (int n = 0; n <= top; ++n)
+        ASSERT_EQ(order_major[static_cast<std::size_t>(n) * xs.size() + i], table.at(i, n))
+            << "n = " << n << ", x = " << xs[i] << ", max_order " << top;
+  }
+}
+
 // Values far below the smallest double underflow to zero or a subnormal, never to NaN.
 TEST(BesselUnderflow, TinyValuesAreFiniteAndOrdered) {
   for (const double x : {0x1p-10, 0.01, 0.3, 2.0}) {
@@ -441,6 +459,17 @@ TEST(BesselErrors, BadInputThrows) {
   const std::vector<double> args = {1.0, 2.0, std::nan(""), 3.0};
   EXPECT_THROW(BesselTable(5, args), kinerr::InvalidInput);
   EXPECT_THROW(BesselTable(-2, std::vector<double>{1.0}), kinerr::InvalidInput);
+  std::vector<double> order_major(6 * args.size());
+  EXPECT_THROW(bessel_j_order_major(5, args, order_major), kinerr::InvalidInput);  // the NaN
+  const std::vector<double> good = {1.0, 2.0, 3.0};
+  EXPECT_THROW(bessel_j_order_major(-1, good, order_major), kinerr::InvalidInput);
+  std::vector<double> short_out(6 * good.size() - 1);
+  try {
+    bessel_j_order_major(5, good, short_out);
+    ADD_FAILURE() << "an output one value short was accepted";
+  } catch (const kinerr::InvalidInput& e) {
+    EXPECT_EQ(e.field(), "out");
+  }
   try {
     bessel_j_orders(-1, 1.0, out);
   } catch (const kinerr::InvalidInput& e) {

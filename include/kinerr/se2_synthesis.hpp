@@ -22,11 +22,12 @@
 
 namespace kinerr {
 
-/// Plan for the position marginal on a polar grid (r_j, phi_l): the table mu_k J_n(p_k r_j) and
-/// the angular synthesis matrix are built once; execute() is, per radius, M + 1 weighted sums over
-/// the nodes and one combination of the angular rows. The table is laid out [j][n][k] (nodes
-/// innermost, then orders) so that each radius streams one contiguous block. Radii are spread over
-/// plan.threads() threads (each radius by one thread: the values do not depend on the count).
+/// Plan for the position marginal on a polar grid (r_j, phi_l): the table J_n(p_k r_j) and the
+/// angular synthesis matrix are built once; execute() is, per radius, M + 1 sums over the nodes
+/// of the table times mu_k f^_0n(p_k) and one combination of the angular rows. The table is laid
+/// out [j][n][k] (nodes innermost, then orders) so that each radius streams one contiguous block.
+/// Radii are spread over plan.threads() threads (each radius by one thread: the values do not
+/// depend on the count).
 class SE2PolarSynthesis {
  public:
   /// @throws InvalidInput if the template is not a polar_rphi grid or has r < 0;
@@ -48,19 +49,20 @@ class SE2PolarSynthesis {
   std::size_t node_count_;
   std::size_t radius_count_;
   int threads_ = 1;
-  // mu_k J_n(p_k r_j) at (j * (M + 1) + n) * nodes + k; every entry is written by the constructor.
-  std::vector<double, detail::DefaultInitAllocator<double>> weighted_bessel_;
+  // J_n(p_k r_j) at (j * (M + 1) + n) * nodes + k; every entry is written by the constructor.
+  std::vector<double, detail::DefaultInitAllocator<double>> bessel_;
+  std::vector<double> weights_;  // mu_k of the plan's radial rule
   // The angular rows [1; 2 cos n phi; 2 sin n phi]/2pi at representative angles only: a full
   // circle of 4Q equispaced angles from 0 (or half a step) is symmetric under phi -> -phi and
   // phi -> phi + pi, which fix cos n phi and sin n phi up to the signs -1 and (-1)^n, so a
   // quarter of the angles is synthesised from four partial sums (cos/sin, even/odd n) and the
   // other three quarters follow with signs.
   bool symmetric_ = false;
-  std::size_t symmetry_offset_ = 0;   // q: the mirror image of angle i is -q - i (mod L)
+  std::size_t symmetry_offset_ = 0;  // q: the mirror image of angle i is -q - i (mod L)
   std::size_t representative_count_ = 0;
-  std::vector<double> angular_;       // basis row b at representative i: angular_[b * count + i]
+  std::vector<double> angular_;  // basis row b at representative i: angular_[b * count + i]
   std::vector<std::size_t> cos_row_, sin_row_;  // basis row of cos n phi and sin n phi, by n
-  std::size_t group_begin_[5] = {};       // rows of the groups cos-even, cos-odd, sin-even, sin-odd
+  std::size_t group_begin_[5] = {};  // rows of the groups cos-even, cos-odd, sin-even, sin-odd
 };
 
 /// Complex radial functions a_c(r) = sum_k mu_k C(k, c) J_{o_c}(p_k r), one per column c of a
