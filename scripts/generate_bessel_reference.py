@@ -16,6 +16,8 @@ Columns: regime, order n, argument x, J_n(x) to 20 significant digits. Regimes:
   oscillatory x well above n, up to 1e5
   zero        the double nearest a zero of J_n (and neighbours 1/64 away), large zeros included
   random      x log-uniform in [2^-10, 1e5], n uniform in 0..120 (fixed seed)
+  fitted      8 <= x < 25 with n <= x: J_0, J_1 from the fits of src/bessel_fit.hpp, then the
+              forward recurrence
 """
 import os
 import random
@@ -90,6 +92,17 @@ def main():
     for _ in range(700):
         x = rng.randint(1, 200 * 64) / 64.0
         add("random", rng.randint(0, 40), x)
+
+    # Where J_0 and J_1 come from the polynomial fits of src/bessel_fit.hpp (8 <= x < 25) and the
+    # forward recurrence takes every order up to x; both ends of the range included. A separate
+    # generator, so that the rows above stay as they were.
+    fit_rng = random.Random(20261215)
+    for x in [8.0, 8.0 + 2.0**-40, 12.0, 16.0, 20.0, 25.0 - 2.0**-40]:
+        for n in [0, 1, 2, 5, 7]:
+            add("fitted", n, x)
+    for _ in range(400):
+        x = to_double(fit_rng.uniform(8.0, 25.0), 40)
+        add("fitted", fit_rng.randint(0, int(x)), x)
 
     out_path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "data",
                             "bessel_reference.csv")

@@ -57,9 +57,10 @@ double sign_of_order(int n) { return n % 2 == 0 ? 1.0 : -1.0; }
 //   oscillatory (x well above n, to 1e5):   7.4e-16 measured (Hankel J_0, J_1, short recurrence)
 //   zero (near zeros of J_n, to 1e5):       5.7e-15 measured
 //   random (whole range):                   1.2e-14 measured
+//   fitted (8 <= x < 25, n <= x: J_0, J_1 from the fits, forward recurrence): 1.6e-15 measured
 const std::map<std::string, double> kReferenceTolerance = {
-    {"small", 1.5e-14},     {"decay", 1.6e-14}, {"transition", 3.2e-14},
-    {"oscillatory", 2e-15}, {"zero", 1.2e-14},  {"random", 2.4e-14},
+    {"small", 1.5e-14}, {"decay", 1.6e-14},  {"transition", 3.2e-14}, {"oscillatory", 2e-15},
+    {"zero", 1.2e-14},  {"random", 2.4e-14}, {"fitted", 3.2e-15},
 };
 
 struct ReferenceRow {

@@ -125,7 +125,7 @@ class TwistableFactor : public SE2Factor {
   }
   /// The block form of apply_right() (SE2Factor's batched hook): the untwisted transform.
   void apply_right_nodes(const SE2SpectrumPlan& plan, std::size_t first_node,
-                         Eigen::MatrixXcd& rows) const {
+                         Eigen::MatrixXcd& rows) const override {
     apply_right_twisted(plan, first_node, rows, 0.0);
   }
   std::complex<double> orientation_coefficient(int n) const override {
