@@ -10,7 +10,10 @@ it uses the same Hermitian symmetry as kinerr (only n >= 0 summed) so the compar
 
 Usage: /usr/bin/python3 bench/peers/paper_numpy.py [--kinerr-bench build/bench/kinerr_bench]
         [--check DENSITY.npy]
-Prints the peer's median time, kinerr's medians (if the benchmark binary is given) and the ratio.
+Prints the peer's median time, kinerr's medians (if the benchmark binary is given) and the ratios.
+A second, faster peer (paper_marginal_recurrence) takes J_0 and J_1 from scipy.special.j0/j1 and
+the higher orders from the forward recurrence where it is stable, jv only where it is not; it is
+timed and checked against the first one.
 """
 import argparse
 import json
@@ -19,7 +22,7 @@ import sys
 import time
 
 import numpy as np
-from scipy.special import jv
+from scipy.special import j0, j1, jv
 
 M = 10
 L = 1.0
@@ -30,12 +33,18 @@ R = (np.arange(200) + 0.5) * 0.016
 PHI = 2 * np.pi * np.arange(360) / 360
 
 
+def link_bessel():
+    """J_j(p_k L) for j = -2M..2M, shape (P, 4M + 1)."""
+    return jv(np.arange(-2 * M, 2 * M + 1)[None, :], P[:, None] * L)
+
+
 def paper_marginal(sigma2):
     n = np.arange(-M, M + 1)
     k = n[:, None] - n[None, :]  # m - n
     c = np.exp(-(n ** 2) * sigma2) * np.exp(1j * n * THETA0)
-    # eq. 9: rho_mn(p) = i^(n-m) J_{m-n}(p L) e^{i n theta0} c_n, for all p at once: (P, d, d)
-    link = (1j ** (-k))[None] * jv(k[None], P[:, None, None] * L) * c[None, None, :]
+    # eq. 9: rho_mn(p) = i^(n-m) J_{m-n}(p L) e^{i n theta0} c_n, for all p at once: (P, d, d),
+    # from the 4M + 1 distinct orders m - n (the matrix is Toeplitz in them)
+    link = (1j ** (-k))[None] * link_bessel()[:, k + 2 * M] * c[None, None, :]
     row = (link @ link @ link)[:, M, :]  # row m = 0 of the chain product, (P, d)
     nn = np.arange(0, M + 1)
     # F_n(r) = sum_k mu_k row_k,n J_{-n}(p_k r), n >= 0, J_{-n} = (-1)^n J_n
@@ -45,6 +54,42 @@ def paper_marginal(sigma2):
     angular = np.exp(-1j * np.outer(nn, PHI))  # (M+1, Phi)
     scale = np.where(nn == 0, 1.0, 2.0)[None, :]
     return ((a * scale) @ angular).real / (2 * np.pi)  # (R, Phi)
+
+
+def bessel_orders_recurrence(x, top):
+    """J_0..J_top(x) for an array x >= 0, shape (top + 1,) + x.shape: J_0 and J_1 from
+    scipy.special.j0/j1 (about 30 ns a value here, against 0.4 us for jv), the forward recurrence
+    J_{n+1} = (2n/x) J_n - J_{n-1} wherever it is stable (n < x), jv only for the entries with
+    n >= x. What a numpy user who has profiled the plain version would write."""
+    out = np.empty((top + 1,) + x.shape)
+    out[0] = j0(x)
+    if top >= 1:
+        out[1] = j1(x)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        two_over_x = 2.0 / x
+        for n in range(1, top):
+            out[n + 1] = n * two_over_x * out[n] - out[n - 1]
+    for n in range(2, top + 1):
+        unstable = x <= n  # the recurrence loses accuracy from about n = x on
+        if unstable.any():
+            out[n][unstable] = jv(n, x[unstable])
+    return out
+
+
+def paper_marginal_recurrence(sigma2):
+    """paper_marginal with the synthesis' Bessel table from bessel_orders_recurrence."""
+    n = np.arange(-M, M + 1)
+    k = n[:, None] - n[None, :]
+    c = np.exp(-(n ** 2) * sigma2) * np.exp(1j * n * THETA0)
+    link = (1j ** (-k))[None] * link_bessel()[:, k + 2 * M] * c[None, None, :]
+    row = (link @ link @ link)[:, M, :]
+    nn = np.arange(0, M + 1)
+    bessel = bessel_orders_recurrence(R[:, None] * P[None, :], M)  # (M+1, R, P)
+    weighted = row[:, M:] * MU[:, None] * ((-1.0) ** nn)[None, :]
+    a = np.einsum("nrp,pn->rn", bessel, weighted) * (1j ** (-nn))[None, :]
+    angular = np.exp(-1j * np.outer(nn, PHI))
+    scale = np.where(nn == 0, 1.0, 2.0)[None, :]
+    return ((a * scale) @ angular).real / (2 * np.pi)
 
 
 def median_time(fn, repeats):
@@ -79,6 +124,13 @@ def main():
 
     peer = median_time(lambda: paper_marginal(0.1), args.repeats)
     print(f"numpy/scipy peer, paper marginal on 200x360 polar grid: median {peer * 1e3:.2f} ms")
+    fast = median_time(lambda: paper_marginal_recurrence(0.1), args.repeats)
+    agreement = np.abs(paper_marginal_recurrence(0.1) - paper_marginal(0.1)).max() / np.abs(
+        paper_marginal(0.1)).max()
+    print(f"numpy/scipy peer with j0/j1 and the forward recurrence: median {fast * 1e3:.2f} ms "
+          f"(agrees with the jv peer to {agreement:.1e})")
+    if agreement > 1e-10:
+        sys.exit("the two peers disagree")
     if args.check:
         ours = np.load(args.check)
         theirs = paper_marginal(0.1)
@@ -88,7 +140,8 @@ def main():
             sys.exit("kinerr and the peer disagree")
     if args.kinerr_bench:
         for name, seconds in sorted(kinerr_medians(args.kinerr_bench).items()):
-            print(f"kinerr {name}: median {seconds * 1e3:.3f} ms  ({peer / seconds:.1f}x faster than the peer)")
+            print(f"kinerr {name}: median {seconds * 1e3:.3f} ms  ({peer / seconds:.1f}x faster than "
+                  f"the jv peer, {fast / seconds:.1f}x faster than the recurrence peer)")
 
 
 if __name__ == "__main__":
