@@ -110,13 +110,15 @@ void SE2PolarSynthesis::plan_angular_symmetry(const Axis& phi_axis) {
       }
   }
   group_begin_[4] = rows.size();
-  angular_.assign(rows.size() * representative_count_, 0.0);
+  // Rows padded with zeros to a multiple of four angles: the combination then has no scalar tail.
+  angular_stride_ = (representative_count_ + 3) / 4 * 4;
+  angular_.assign(rows.size() * angular_stride_, 0.0);
   for (std::size_t b = 0; b < rows.size(); ++b) {
     const auto [n, sine] = rows[b];
     for (std::size_t i = 0; i < representative_count_; ++i) {
       const double phi = phi_axis.value(i);
       const double value = n == 0 ? 1.0 : 2.0 * (sine ? std::sin(n * phi) : std::cos(n * phi));
-      angular_[b * representative_count_ + i] = value / (2 * pi);
+      angular_[b * angular_stride_ + i] = value / (2 * pi);
     }
   }
 }
@@ -158,8 +160,14 @@ void SE2PolarSynthesis::execute(const Eigen::MatrixXcd& position_row, GridDensit
   // one small scratch (a per-call buffer for all radii would be megabytes of fresh pages).
   constexpr std::size_t kRadiusBlock = 8;
   const std::size_t blocks = (radius_count_ + kRadiusBlock - 1) / kRadiusBlock;
-  detail::parallel_for(blocks, threads_, [&](std::size_t block) {
-    std::vector<double> scratch(2 * kRadiusBlock * orders + terms + 4 * reps);
+  // Successive calls stream the table in alternate directions: the blocks a call reads last are
+  // still in the core's L2 cache when the next call starts with them. Each radius's values do not
+  // depend on the order.
+  const bool backwards = (calls_.value.fetch_add(1, std::memory_order_relaxed) & 1U) != 0;
+  detail::parallel_for(blocks, threads_, [&](std::size_t pass) {
+    const std::size_t block = backwards ? blocks - 1 - pass : pass;
+    const std::size_t stride = angular_stride_;
+    std::vector<double> scratch(2 * kRadiusBlock * orders + terms + 4 * stride);
     double* block_re = scratch.data();
     double* block_im = block_re + kRadiusBlock * orders;
     double* group_coefficients = block_im + kRadiusBlock * orders;  // Re/Im a_n, basis rows' order
@@ -183,34 +191,19 @@ void SE2PolarSynthesis::execute(const Eigen::MatrixXcd& position_row, GridDensit
       for (int g = 0; g < 4; ++g)
         detail::combine_rows(group_coefficients + group_begin_[g],
                              group_begin_[g + 1] - group_begin_[g],
-                             angular_.data() + group_begin_[g] * reps, reps, reps,
-                             partial + static_cast<std::size_t>(g) * reps);
+                             angular_.data() + group_begin_[g] * stride, stride, stride,
+                             partial + static_cast<std::size_t>(g) * stride);
       double* values = out.values.data() + j * phi_count;
       const double* cos_even = partial;
-      const double* cos_odd = partial + reps;
-      const double* sin_even = partial + 2 * reps;
-      const double* sin_odd = partial + 3 * reps;
+      const double* cos_odd = partial + stride;
+      const double* sin_even = partial + 2 * stride;
+      const double* sin_odd = partial + 3 * stride;
       if (!symmetric_) {
         for (std::size_t i = 0; i < reps; ++i)
           values[i] = (cos_even[i] + cos_odd[i]) + (sin_even[i] + sin_odd[i]);
         continue;
       }
-      // phi_i for i < reps, then its images: -phi_i at L - q - i (mod L), phi_i + pi at L/2 + i
-      // and pi - phi_i at L/2 - q - i. The reversed images are written first: where two
-      // coincide (q = 0: i = 0 and i = L/4) the exact image (identity or half turn) wins.
-      const std::size_t half = phi_count / 2, q = symmetry_offset_;
-      double* mirror_out = values + (phi_count - q);  // -phi_i at mirror_out[-i] (i + q > 0)
-      double* turned_out = values + (half - q);       // pi - phi_i at turned_out[-i]
-      for (std::size_t i = q == 0 ? 1 : 0; i < reps; ++i)
-        mirror_out[-static_cast<std::ptrdiff_t>(i)] =
-            (cos_even[i] + cos_odd[i]) - (sin_even[i] + sin_odd[i]);
-      for (std::size_t i = 0; i < reps; ++i)
-        turned_out[-static_cast<std::ptrdiff_t>(i)] =
-            (cos_even[i] - cos_odd[i]) - (sin_even[i] - sin_odd[i]);
-      for (std::size_t i = 0; i < reps; ++i)
-        values[half + i] = (cos_even[i] - cos_odd[i]) + (sin_even[i] - sin_odd[i]);
-      for (std::size_t i = 0; i < reps; ++i)
-        values[i] = (cos_even[i] + cos_odd[i]) + (sin_even[i] + sin_odd[i]);
+      detail::write_symmetric_images(partial, stride, reps, phi_count, symmetry_offset_, values);
     }
   });
   out.method = "fourier";

@@ -195,6 +195,31 @@ bool is_mirror_complex(const double* in, std::size_t count, double sign, const d
 }
 
 KINERR_MULTIVERSION
+void write_symmetric_images(const double* partial, std::size_t stride, std::size_t reps,
+                            std::size_t count, std::size_t q, double* values) {
+  const double* cos_even = partial;
+  const double* cos_odd = partial + stride;
+  const double* sin_even = partial + 2 * stride;
+  const double* sin_odd = partial + 3 * stride;
+  // phi_i for i < reps, then its images: -phi_i at L - q - i (mod L), phi_i + pi at L/2 + i and
+  // pi - phi_i at L/2 - q - i. The reversed images are written first: where two coincide (q = 0:
+  // i = 0 and i = L/4) the exact image (identity or half turn) wins.
+  const std::size_t half = count / 2;
+  double* mirror_out = values + (count - q);  // -phi_i at mirror_out[-i] (i + q > 0)
+  double* turned_out = values + (half - q);   // pi - phi_i at turned_out[-i]
+  for (std::size_t i = q == 0 ? 1 : 0; i < reps; ++i)
+    mirror_out[-static_cast<std::ptrdiff_t>(i)] =
+        (cos_even[i] + cos_odd[i]) - (sin_even[i] + sin_odd[i]);
+  for (std::size_t i = 0; i < reps; ++i)
+    turned_out[-static_cast<std::ptrdiff_t>(i)] =
+        (cos_even[i] - cos_odd[i]) - (sin_even[i] - sin_odd[i]);
+  for (std::size_t i = 0; i < reps; ++i)
+    values[half + i] = (cos_even[i] - cos_odd[i]) + (sin_even[i] - sin_odd[i]);
+  for (std::size_t i = 0; i < reps; ++i)
+    values[i] = (cos_even[i] + cos_odd[i]) + (sin_even[i] + sin_odd[i]);
+}
+
+KINERR_MULTIVERSION
 void banded_toeplitz(const double* re, const double* im, const std::vector<char>& live, int lo,
                      int hi, int width, const double* bessel, std::size_t stride, int band,
                      std::size_t nodes, int first, int last, double* out_re, double* out_im) {

@@ -45,6 +45,12 @@ void mirror_complex(const double* in, std::size_t count, double sign, double* ou
 /// True if other[i] == sign * conj(in[i]) for every i < count, exactly.
 bool is_mirror_complex(const double* in, std::size_t count, double sign, const double* other);
 
+/// One radius of a polar density on a symmetric circle of `count` = 4Q angles from the four
+/// partial sums (cos even n, cos odd n, sin even n, sin odd n, `stride` apart; `reps` values each,
+/// at the representative angles) with mirror offset q (SE2PolarSynthesis::plan_angular_symmetry).
+void write_symmetric_images(const double* partial, std::size_t stride, std::size_t reps,
+                            std::size_t count, std::size_t q, double* values);
+
 /// sum_re/im(i, c_out) = sum over live c with |c - c_out| <= width of re/im(i, c) J_{c - c_out}(i)
 /// for c_out = first..last (column-major, `nodes` rows; J column j + 2 band at bessel +
 /// (j + 2 band) stride). Four output columns and four nodes at a time, so that the partial sums

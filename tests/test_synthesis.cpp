@@ -56,7 +56,6 @@ SE2Chain paper_geometry_standard(double variance) {
   return chain;
 }
 
-
 /// A Cartesian histogram of end positions: counts on `cells` x `cells` over [lo, hi]^2.
 struct Histogram2D {
   double lo, hi;
@@ -445,7 +444,8 @@ TEST_P(PolarAngles, MatchDirectSumAtEveryAngle) {
                                        density.direct(r * std::cos(phi), r * std::sin(phi))));
     }
   EXPECT_LE(worst, kDirectPathTol * peak) << c.name;
-  // Into a reused output: the same values; an output on another grid is refused.
+  // Into a reused output: the same values (this second call also reads the radius blocks in the
+  // opposite order, see SE2PolarSynthesis::execute); an output on another grid is refused.
   GridDensity reused = polar;
   std::fill(reused.values.begin(), reused.values.end(), -1.0);
   synthesis.execute(row, reused);

@@ -10,6 +10,7 @@
 //   orientation    p(theta) = (1/2pi) sum_n E[e^{i n theta_ee}] e^{-i n theta}, w.r.t. dtheta.
 // Real densities have conj(f^_0n) = (-1)^n f^_{0,-n}, so only n >= 0 is summed and the result is
 // real by construction.
+#include <atomic>
 #include <complex>
 #include <cstddef>
 #include <span>
@@ -49,6 +50,14 @@ class SE2PolarSynthesis {
   std::size_t node_count_;
   std::size_t radius_count_;
   int threads_ = 1;
+  // execute() calls so far: the table's traversal order. A copy starts its own count.
+  struct CallCounter {
+    std::atomic<unsigned> value{0};
+    CallCounter() = default;
+    CallCounter(const CallCounter& /*other*/) {}
+    CallCounter& operator=(const CallCounter& /*other*/) { return *this; }
+  };
+  mutable CallCounter calls_;
   // J_n(p_k r_j) at (j * (M + 1) + n) * nodes + k; every entry is written by the constructor.
   std::vector<double, detail::DefaultInitAllocator<double>> bessel_;
   std::vector<double> weights_;  // mu_k of the plan's radial rule
@@ -60,7 +69,8 @@ class SE2PolarSynthesis {
   bool symmetric_ = false;
   std::size_t symmetry_offset_ = 0;  // q: the mirror image of angle i is -q - i (mod L)
   std::size_t representative_count_ = 0;
-  std::vector<double> angular_;  // basis row b at representative i: angular_[b * count + i]
+  std::size_t angular_stride_ = 0;  // representative_count_ rounded up to a multiple of 4
+  std::vector<double> angular_;     // basis row b at representative i: angular_[b * count + i]
   std::vector<std::size_t> cos_row_, sin_row_;  // basis row of cos n phi and sin n phi, by n
   std::size_t group_begin_[5] = {};  // rows of the groups cos-even, cos-odd, sin-even, sin-odd
 };
