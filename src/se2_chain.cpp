@@ -93,6 +93,13 @@ class JointRotation final : public SE2Factor {
                             f.imag());
     }
   }
+  void apply_left(const SE2SpectrumPlan& plan, std::size_t,
+                  Eigen::MatrixXcd& product) const override {
+    // F is diagonal: row n of the product is scaled by F_nn.
+    const int m = plan.band_limit();
+    const auto c = coefficients_.get(m, [this](int n) { return orientation_coefficient(n); });
+    for (int n = -m; n <= m; ++n) product.row(n + m) *= (*c)[static_cast<std::size_t>(n + m)];
+  }
   double row_cost(const SE2SpectrumPlan& plan) const override { return 2.0 * plan.dimension(); }
   cd orientation_coefficient(int n) const override {
     const cd shift = std::polar(1.0, n * nominal_angle_);
@@ -138,18 +145,18 @@ class FixedTransform final : public SE2Factor {
 
   void fourier_matrix(const SE2SpectrumPlan& plan, std::size_t k,
                       Eigen::MatrixXcd& out) const override {
-    // entry(m, n) = beta_m J_{m-n}(p r) alpha^{-n}; see apply_right().
+    // entry(m, n) = beta_m J_{m-n}(p r) alpha^{-n}, with the phase tables of apply_right_nodes().
     const int band = plan.band_limit();
     const BesselTable& bessel = plan.translation_bessel(r_);
-    const cd alpha = cd(0.0, -1.0) * std::polar(1.0, -phi_);
+    const auto betas = phases_beta(band);
+    const auto scales = phases_scale(band);
     out.resize(plan.dimension(), plan.dimension());
     for (int n = -band; n <= band; ++n) {
-      const cd column_scale = std::pow(alpha, -n);
+      const cd column_scale = (*scales)[static_cast<std::size_t>(n + band)];
       for (int m = -band; m <= band; ++m)
-        out(m + band, n + band) = bessel.signed_order(k, m - n) * column_scale;
+        out(m + band, n + band) = (*betas)[static_cast<std::size_t>(m + band)] *
+                                  (bessel.signed_order(k, m - n) * column_scale);
     }
-    for (int m = -band; m <= band; ++m)
-      out.row(m + band) *= std::pow(alpha, m) * std::polar(1.0, m * h_.theta());
   }
 
   void apply_right(const SE2SpectrumPlan& plan, Eigen::MatrixXcd& rows) const override {
@@ -196,12 +203,8 @@ class FixedTransform final : public SE2Factor {
     const Eigen::MatrixXd& bessel = plan.translation_bessel_signed(r_);  // column j + 2M: J_j
     const auto stride = static_cast<std::size_t>(bessel.rows());
     const double* bessel_block = bessel.data() + first_node;
-    // alpha = e^{-i (phi + pi/2)}: beta_m = e^{i m (theta - phi - pi/2)}, alpha^{-n} = e^{i n (phi
-    // + pi/2)}.
-    const double turn = phi_ + 0.5 * std::numbers::pi;
-    const auto betas =
-        beta_.get(band, [&](int m) { return std::polar(1.0, m * (h_.theta() - turn)); });
-    const auto scales = scale_.get(band, [&](int n) { return std::polar(1.0, n * turn); });
+    const auto betas = phases_beta(band);
+    const auto scales = phases_scale(band);
     // Left uninitialised: only live columns of re/im are read, and every output column of
     // sum_re/sum_im from `first` to `out_hi` is written before it is read.
     using Scratch = std::vector<double, detail::DefaultInitAllocator<double>>;
@@ -254,6 +257,17 @@ class FixedTransform final : public SE2Factor {
   cd orientation_coefficient(int n) const override { return std::polar(1.0, n * h_.theta()); }
 
  private:
+  // alpha = e^{-i (phi + pi/2)}: beta_m = alpha^m e^{i m theta} = e^{i m (theta - phi - pi/2)} and
+  // alpha^{-n} = e^{i n (phi + pi/2)}, each filled once per band limit.
+  std::shared_ptr<const std::vector<cd>> phases_beta(int band) const {
+    const double turn = phi_ + 0.5 * std::numbers::pi;
+    return beta_.get(band, [&](int m) { return std::polar(1.0, m * (h_.theta() - turn)); });
+  }
+  std::shared_ptr<const std::vector<cd>> phases_scale(int band) const {
+    const double turn = phi_ + 0.5 * std::numbers::pi;
+    return scale_.get(band, [&](int n) { return std::polar(1.0, n * turn); });
+  }
+
   SE2 h_;
   double r_, phi_;
   BandTable beta_, scale_;
@@ -273,6 +287,13 @@ void SE2Factor::apply_right_nodes(const SE2SpectrumPlan& plan, std::size_t first
     const Eigen::RowVectorXcd row = rows.row(i) * f;
     rows.row(i) = row;
   }
+}
+
+void SE2Factor::apply_left(const SE2SpectrumPlan& plan, std::size_t k,
+                           Eigen::MatrixXcd& product) const {
+  Eigen::MatrixXcd f;
+  fourier_matrix(plan, k, f);
+  product = (f * product).eval();
 }
 
 double SE2Factor::row_cost(const SE2SpectrumPlan& plan) const {

@@ -9,8 +9,8 @@
 
 #include "i_power.hpp"
 #include "kinerr/errors.hpp"
-#include "kinerr/quadrature.hpp"
 #include "kinerr/parallel.hpp"
+#include "kinerr/quadrature.hpp"
 #include "parallel_for.hpp"
 
 namespace kinerr {
@@ -23,8 +23,8 @@ using cd = std::complex<double>;
 
 void require_band_limit(int band_limit) {
   if (band_limit < 0 || band_limit > kMaxBandLimit)
-    throw InvalidInput("band_limit", "must lie in [0, " + std::to_string(kMaxBandLimit) + "], got " +
-                                         std::to_string(band_limit));
+    throw InvalidInput("band_limit", "must lie in [0, " + std::to_string(kMaxBandLimit) +
+                                         "], got " + std::to_string(band_limit));
 }
 
 }  // namespace
@@ -50,7 +50,8 @@ Eigen::MatrixXcd se2_iur(const SE2& g, double p, int band_limit) {
 }
 
 RadialQuadrature RadialQuadrature::paper_uniform(double dp, int count) {
-  if (!std::isfinite(dp) || !(dp > 0.0)) throw InvalidInput("p_grid.step", "must be finite and > 0");
+  if (!std::isfinite(dp) || !(dp > 0.0))
+    throw InvalidInput("p_grid.step", "must be finite and > 0");
   if (count < 1) throw InvalidInput("p_grid.count", "must be at least 1");
   // step 1e308 with count 2 would give infinite nodes and weights (p_max dp is the largest weight).
   if (!std::isfinite(dp * count) || !std::isfinite(dp * count * dp))
@@ -81,12 +82,14 @@ RadialQuadrature RadialQuadrature::trapezoid(double dp, int count) {
 }
 
 RadialQuadrature RadialQuadrature::gauss_legendre(double pmax, int panels, int order) {
-  if (!std::isfinite(pmax) || !(pmax > 0.0)) throw InvalidInput("p_grid.p_max", "must be finite and > 0");
+  if (!std::isfinite(pmax) || !(pmax > 0.0))
+    throw InvalidInput("p_grid.p_max", "must be finite and > 0");
   if (panels < 1) throw InvalidInput("p_grid.panels", "must be at least 1");
   if (order < 1 || order > 200) throw InvalidInput("p_grid.order", "must lie in [1, 200]");
   if (static_cast<long long>(panels) * order > kMaxRadialNodes)
-    throw ResourceLimit("p_grid: panels x order = " + std::to_string(static_cast<long long>(panels) * order) +
-                        " nodes, more than " + std::to_string(kMaxRadialNodes));
+    throw ResourceLimit(
+        "p_grid: panels x order = " + std::to_string(static_cast<long long>(panels) * order) +
+        " nodes, more than " + std::to_string(kMaxRadialNodes));
   RadialQuadrature q;
   q.rule = "gauss_legendre";
   q.parameters = {{"rule", q.rule}, {"p_max", pmax}, {"panels", panels}, {"order", order}};
@@ -131,7 +134,8 @@ const SE2SpectrumPlan::TranslationTables& SE2SpectrumPlan::translation_tables(do
   tables->signed_orders.resize(static_cast<Eigen::Index>(node_count()), 2 * width + 1);
   for (std::size_t k = 0; k < node_count(); ++k)
     for (int j = -width; j <= width; ++j)
-      tables->signed_orders(static_cast<Eigen::Index>(k), j + width) = tables->by_node.signed_order(k, j);
+      tables->signed_orders(static_cast<Eigen::Index>(k), j + width) =
+          tables->by_node.signed_order(k, j);
   tables->node_bandwidth.assign(node_count(), 0);
   for (std::size_t k = 0; k < node_count(); ++k) {
     for (int j = width; j > 0; --j)
@@ -144,11 +148,15 @@ const SE2SpectrumPlan::TranslationTables& SE2SpectrumPlan::translation_tables(do
   return *translation_cache_.emplace(r, std::move(tables)).first->second;
 }
 
-int SE2SpectrumPlan::translation_bandwidth(double r) const { return translation_tables(r).bandwidth; }
+int SE2SpectrumPlan::translation_bandwidth(double r) const {
+  return translation_tables(r).bandwidth;
+}
 
-int SE2SpectrumPlan::translation_bandwidth(double r, std::size_t first_node, std::size_t count) const {
+int SE2SpectrumPlan::translation_bandwidth(double r, std::size_t first_node,
+                                           std::size_t count) const {
   const auto& widths = translation_tables(r).node_bandwidth;
-  if (first_node + count > widths.size()) throw InvalidInput("nodes", "range exceeds the plan's nodes");
+  if (first_node + count > widths.size())
+    throw InvalidInput("nodes", "range exceeds the plan's nodes");
   int width = 0;
   for (std::size_t k = first_node; k < first_node + count; ++k) width = std::max(width, widths[k]);
   return width;
@@ -177,7 +185,8 @@ std::vector<FactorRun> find_factor_runs(std::span<const SE2FactorPtr> factors) {
     if (!factors[i]) throw InvalidInput("factors[" + std::to_string(i) + "]", "is null");
     std::string key = factors[i]->identity_key();
     if (key.empty())  // '\n' cannot start a non-empty key of the built-in factors
-      key = std::string(1, '\n').append(std::to_string(reinterpret_cast<std::uintptr_t>(factors[i].get())));
+      key = std::string(1, '\n').append(
+          std::to_string(reinterpret_cast<std::uintptr_t>(factors[i].get())));
     id[i] = classes.emplace(std::move(key), classes.size()).first->second;
   }
   std::vector<FactorRun> runs;
@@ -189,7 +198,8 @@ std::vector<FactorRun> find_factor_runs(std::span<const SE2FactorPtr> factors) {
       std::size_t same = 0;  // factors after the first block that continue the pattern
       while (period + same < left && id[i + period + same] == id[i + same % period]) ++same;
       const std::size_t repeats = 1 + same / period;
-      if (repeats >= 2 && repeats * period > best.repeats * best.period) best = {i, period, repeats};
+      if (repeats >= 2 && repeats * period > best.repeats * best.period)
+        best = {i, period, repeats};
     }
     runs.push_back(best);
     i += best.period * best.repeats;
@@ -227,7 +237,8 @@ bool row_power_is_cheaper(const SE2SpectrumPlan& plan, std::span<const SE2Factor
   row_cost *= static_cast<double>(run.repeats);
   const double d = plan.dimension();
   const auto k = static_cast<unsigned long long>(run.repeats);
-  const double products = static_cast<double>(run.period - 1) + static_cast<double>(std::bit_width(k) - 1);
+  const double products =
+      static_cast<double>(run.period - 1) + static_cast<double>(std::bit_width(k) - 1);
   const double power_cost =
       (4.0 * d * d * d * products + 4.0 * d * d * static_cast<double>(std::popcount(k))) /
       kMatrixProductSpeedup;
@@ -242,9 +253,9 @@ Eigen::MatrixXcd SE2SpectrumPlan::position_row(std::span<const SE2FactorPtr> fac
   const auto runs = find_factor_runs(factors);
   std::vector<bool> power(runs.size());
   for (std::size_t r = 0; r < runs.size(); ++r)
-    power[r] = runs[r].repeats >= 2 &&
-               (run_power_policy_ == RunPowerPolicy::matrix_powers ||
-                (run_power_policy_ == RunPowerPolicy::automatic && row_power_is_cheaper(*this, factors, runs[r])));
+    power[r] = runs[r].repeats >= 2 && (run_power_policy_ == RunPowerPolicy::matrix_powers ||
+                                        (run_power_policy_ == RunPowerPolicy::automatic &&
+                                         row_power_is_cheaper(*this, factors, runs[r])));
   const std::size_t nodes = node_count();
   const int d = dimension();
   Eigen::MatrixXcd out(static_cast<Eigen::Index>(nodes), d);
@@ -271,7 +282,8 @@ Eigen::MatrixXcd SE2SpectrumPlan::position_row(std::span<const SE2FactorPtr> fac
         continue;
       }
       for (std::size_t repeat = 0; repeat < run.repeats; ++repeat)
-        for (std::size_t j = run.period; j-- > 0;) factors[run.begin + j]->apply_right_nodes(*this, first, rows);
+        for (std::size_t j = run.period; j-- > 0;)
+          factors[run.begin + j]->apply_right_nodes(*this, first, rows);
     }
     out.middleRows(static_cast<Eigen::Index>(first), static_cast<Eigen::Index>(count)) = rows;
   };
@@ -288,24 +300,31 @@ std::vector<Eigen::MatrixXcd> SE2SpectrumPlan::full_spectrum(
   std::vector<Eigen::MatrixXcd> spectrum(node_count());
   auto process_node = [&](std::size_t k) {
     Eigen::MatrixXcd product = Eigen::MatrixXcd::Identity(d, d);
+    bool identity = true;  // the first factor's matrix is the product: no multiplication by I
     for (const FactorRun& run : runs) {
       if (run.repeats >= 2 && run_power_policy_ != RunPowerPolicy::row_products) {
         // B^k (F_{j-1} ... F_1) by repeated squaring of the block matrix B.
         Eigen::MatrixXcd square = block_matrix(*this, factors, run, k);
         for (std::size_t n = run.repeats;;) {
-          if (n & 1U) product = (square * product).eval();
+          if (n & 1U) {
+            product = identity ? square : (square * product).eval();
+            identity = false;
+          }
           n >>= 1U;
           if (n == 0) break;
           square = (square * square).eval();
         }
         continue;
       }
-      Eigen::MatrixXcd factor_matrix;
       for (std::size_t repeat = 0; repeat < run.repeats; ++repeat)
         for (std::size_t j = 0; j < run.period; ++j) {
           // F_j ... F_1 <- F_j (F_{j-1} ... F_1), base first.
-          factors[run.begin + j]->fourier_matrix(*this, k, factor_matrix);
-          product = (factor_matrix * product).eval();
+          if (identity) {
+            factors[run.begin + j]->fourier_matrix(*this, k, product);
+            identity = false;
+          } else {
+            factors[run.begin + j]->apply_left(*this, k, product);
+          }
         }
     }
     spectrum[k] = std::move(product);
@@ -322,7 +341,8 @@ std::vector<std::complex<double>> SE2SpectrumPlan::orientation_coefficients(
   require_band_limit(n_max);
   std::vector<cd> c(static_cast<std::size_t>(2 * n_max + 1), cd(1.0, 0.0));
   for (int n = -n_max; n <= n_max; ++n)
-    for (const auto& factor : factors) c[static_cast<std::size_t>(n + n_max)] *= factor->orientation_coefficient(n);
+    for (const auto& factor : factors)
+      c[static_cast<std::size_t>(n + n_max)] *= factor->orientation_coefficient(n);
   return c;
 }
 

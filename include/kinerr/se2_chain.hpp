@@ -25,8 +25,8 @@ class LengthErrorModel;    // se2_link_error.hpp
 struct FrameErrorSamples;  // se2_link_error.hpp
 
 struct SE2Link {
-  double length = 1.0;         ///< L >= 0, in the chain's length unit
-  double nominal_angle = 0.0;  ///< theta0, radians, relative to the previous link
+  double length = 1.0;             ///< L >= 0, in the chain's length unit
+  double nominal_angle = 0.0;      ///< theta0, radians, relative to the previous link
   AngleErrorModelPtr joint_error;  ///< density of e = theta - theta0; null: an exact joint
   /// Density of delta = L_actual - L; null: an exact length. The link is then T(L + delta).
   std::shared_ptr<const LengthErrorModel> length_error;
@@ -113,6 +113,11 @@ class SE2Factor {
   /// by fourier_matrix() node by node (O(M^2) per node, correct for any factor).
   virtual void apply_right_nodes(const SE2SpectrumPlan& plan, std::size_t first_node,
                                  Eigen::MatrixXcd& rows) const;
+  /// product <- F(p_k) product, the step of the whole spectrum (SE2SpectrumPlan::full_spectrum).
+  /// The default forms fourier_matrix() and multiplies (O(M^3)); a factor with a diagonal matrix
+  /// scales the rows instead.
+  virtual void apply_left(const SE2SpectrumPlan& plan, std::size_t k,
+                          Eigen::MatrixXcd& product) const;
   /// Approximate real multiply-adds per node of apply_right_nodes(), for choosing between row
   /// products and matrix powers on runs of identical factors. Default: a dense product.
   virtual double row_cost(const SE2SpectrumPlan& plan) const;
