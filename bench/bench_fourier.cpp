@@ -92,6 +92,18 @@ void BM_PaperPolarSynthesisOnly(benchmark::State& state) {
 }
 BENCHMARK(BM_PaperPolarSynthesisOnly)->Unit(benchmark::kMicrosecond);
 
+/// The polar plan alone: the 660 000-value Bessel table of the synthesis (200 radii x 300 nodes x
+/// 11 orders), the part of the uncached call that a cached plan saves.
+void BM_PaperPolarSynthesisPlan(benchmark::State& state) {
+  const GridDensity grid = paper_polar_grid();
+  const SE2SpectrumPlan plan(kPaperBandLimit, paper_p_grid());
+  for (auto _ : state) {
+    const SE2PolarSynthesis synthesis(plan, grid);
+    benchmark::DoNotOptimize(&synthesis);
+  }
+}
+BENCHMARK(BM_PaperPolarSynthesisPlan)->Unit(benchmark::kMicrosecond);
+
 /// Cartesian 160 x 160 grid over [-3.2, 3.2]^2 (radial table + interpolation), from scratch.
 void BM_PaperCartesianMarginal(benchmark::State& state) {
   const auto factors = factorize(paper_chain(0.1, 3));
