@@ -60,6 +60,22 @@ void bind_fourier(py::module_& m) {
         return double_array(out);
       },
       py::arg("max_order"), py::arg("x"), "J_n(x) for n = 0..max_order as an array.");
+  m.def(
+      "bessel_j_table",
+      [](int max_order, py::array_t<double, py::array::c_style | py::array::forcecast> x) {
+        if (max_order < 0) throw InvalidInput("max_order", "must be >= 0");
+        const auto count = static_cast<std::size_t>(x.size());
+        py::array_t<double> out(
+            {static_cast<py::ssize_t>(max_order) + 1, static_cast<py::ssize_t>(count)});
+        bessel_j_order_major(
+            max_order, std::span<const double>(x.data(), count),
+            std::span<double>(out.mutable_data(), static_cast<std::size_t>(out.size())));
+        return out;
+      },
+      py::arg("max_order"), py::arg("x"),
+      "J_n(x_i) for n = 0..max_order and every value of x (flattened) at once, as an array of "
+      "shape\n"
+      "(max_order + 1, x.size): the vectorised table kernels of BesselTable.");
   m.def("se2_iur", &se2_iur, py::arg("g"), py::arg("p"), py::arg("band_limit"),
         "The IUR matrix U(g, p) of eq. 4 truncated to |m|, |n| <= M, indexed [m + M, n + M]:\n"
         "u_mn = i^(n-m) exp(-i [n theta + (m-n) phi]) J_{n-m}(p r).");
@@ -181,8 +197,7 @@ void bind_fourier(py::module_& m) {
       .def("execute",
            static_cast<GridDensity (SE2PolarSynthesis::*)(const Eigen::MatrixXcd&) const>(
                &SE2PolarSynthesis::execute),
-           py::arg("position_row"),
-           py::call_guard<py::gil_scoped_release>(),
+           py::arg("position_row"), py::call_guard<py::gil_scoped_release>(),
            "p(r_j, phi_l) (w.r.t. dx dy) from SE2SpectrumPlan.position_row(), as a GridDensity "
            "of point values:\np(r, phi) = (1/2pi) [Re a_0(r) + 2 sum_{n>=1} Re(a_n(r) e^{-i n "
            "phi})].");

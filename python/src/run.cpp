@@ -54,7 +54,11 @@ void bind_run(py::module_& m) {
       .def_readwrite("phi_count", &PolarGridSpec::phi_count, "Number of angles.");
   py::class_<OrientationGridSpec>(m, "OrientationGridSpec",
                                   "grids.orientation: `count` cell centres over [-pi, pi).")
-      .def(py::init([](std::size_t count) { return OrientationGridSpec{count}; }),
+      .def(py::init([](std::size_t count) {
+             OrientationGridSpec spec;
+             spec.count = count;
+             return spec;
+           }),
            py::arg("count") = 180, "Number of cells.")
       .def_readwrite("count", &OrientationGridSpec::count, "Number of cells.");
   py::class_<FullGridSpec>(m, "FullGridSpec",

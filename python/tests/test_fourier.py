@@ -37,6 +37,18 @@ def test_quadratures():
         kinerr.RadialQuadrature([0.5], [0.1, 0.2])
 
 
+def test_bessel_table_against_scipy_and_single_values():
+    x = np.concatenate([np.linspace(-30.0, 200.0, 777), [0.0, 1e-300, 8.0, 25.0]])
+    table = kinerr.bessel_j_table(12, x)
+    assert table.shape == (13, x.size)
+    np.testing.assert_allclose(table, scipy.special.jv(np.arange(13)[:, None], x[None, :]), atol=1e-13)
+    np.testing.assert_allclose(table[:, 5], kinerr.bessel_j_orders(12, x[5]), rtol=0, atol=2e-15)
+    with pytest.raises(kinerr.InvalidInput):
+        kinerr.bessel_j_table(-1, x)
+    with pytest.raises(kinerr.InvalidInput):
+        kinerr.bessel_j_table(3, np.array([1.0, np.nan]))
+
+
 def test_bessel_against_scipy():
     x = np.linspace(0.0, 80.0, 321)
     for n in (0, 1, 5, -3, 30):
