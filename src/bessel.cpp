@@ -276,16 +276,12 @@ inline V horner(const std::array<V, kHankelMaxTerms>& c, const V& y) {
   return s;
 }
 
-// P and Q with Terms terms each (the terms behave like prod_j (2j-1)^2/(8 j x)).
-template <int Terms, class V>
-inline void hankel_with(const V& x, const V& s, const V& c, V& j0, V& j1) {
+// J_0 = sqrt(2/(pi x)) (P_0 cos chi_0 - Q_0 sin chi_0), J_1 likewise, from the amplitudes and
+// s = sin x, c = cos x (inv = 1/x).
+template <class V>
+inline void from_amplitudes(const V& inv, const V& p0, const V& q0, const V& p1, const V& q1,
+                            const V& s, const V& c, V& j0, V& j1) {
   const LaneConstants<V>& K = lane_constants<V>();
-  const V inv = K.one / x;
-  const V y = inv * inv;
-  const V p0 = horner<Terms>(K.p0, y);
-  const V q0 = inv * horner<Terms>(K.q0, y);
-  const V p1 = horner<Terms>(K.p1, y);
-  const V q1 = inv * horner<Terms>(K.q1, y);
   V root;
   if constexpr (std::is_same_v<V, double>) {
     root = std::sqrt(inv);
@@ -301,6 +297,19 @@ inline void hankel_with(const V& x, const V& s, const V& c, V& j0, V& j1) {
   const V diff = s - c;
   j0 = amp * (p0 * sum - q0 * diff);
   j1 = amp * (p1 * diff + q1 * sum);
+}
+
+// P and Q with Terms terms each (the terms behave like prod_j (2j-1)^2/(8 j x)).
+template <int Terms, class V>
+inline void hankel_with(const V& x, const V& s, const V& c, V& j0, V& j1) {
+  const LaneConstants<V>& K = lane_constants<V>();
+  const V inv = K.one / x;
+  const V y = inv * inv;
+  const V p0 = horner<Terms>(K.p0, y);
+  const V q0 = inv * horner<Terms>(K.q0, y);
+  const V p1 = horner<Terms>(K.p1, y);
+  const V q1 = inv * horner<Terms>(K.q1, y);
+  from_amplitudes(inv, p0, q0, p1, q1, s, c, j0, j1);
 }
 
 // The same with P and Q from the fits, for kForwardThreshold <= x <= kHankelThreshold (Horner's
@@ -320,17 +329,7 @@ inline void fitted_j0_j1(const V& x, const V& s, const V& c, V& j0, V& j1) {
   fit_horner(K.fit_q0, u, q0);
   fit_horner(K.fit_p1, u, p1);
   fit_horner(K.fit_q1, u, q1);
-  V root;
-  if constexpr (std::is_same_v<V, double>) {
-    root = std::sqrt(inv);
-  } else {
-    for (int l = 0; l < kLanes<V>; ++l) root[l] = std::sqrt(inv[l]);
-  }
-  const V amp = K.inv_sqrt_pi * root;
-  const V sum = c + s;
-  const V diff = s - c;
-  j0 = amp * (p0 * sum - q0 * diff);
-  j1 = amp * (p1 * diff + q1 * sum);
+  from_amplitudes(inv, p0, q0, p1, q1, s, c, j0, j1);
 }
 
 // Terms per series by the smallest argument: t terms in P and in Q leave out a_{2t} x^(-2t) and
