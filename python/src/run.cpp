@@ -156,6 +156,15 @@ void bind_run(py::module_& m) {
           py::arg("method"), py::arg("grid"), py::return_value_policy::reference_internal,
           "The density of `method` on `grid` (a view into the result). Raises KeyError.")
       .def_readonly("seconds", &RunResult::seconds, "Wall time of each method in seconds.")
+      .def_property_readonly(
+          "findings",
+          [](const RunResult& r) {
+            nlohmann::json list = nlohmann::json::array();
+            for (const auto& f : r.findings) list.push_back(f.to_json());
+            return to_python(list);
+          },
+          "The resolution assessment's findings (what the CLI prints as 'kinerr: warning: ...'): "
+          "a list of dicts with field, check, severity, message, value and limit.")
       .def(
           "__repr__",
           [](const RunResult& r) {

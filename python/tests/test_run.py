@@ -122,3 +122,22 @@ def test_newer_configuration_keys():
     assert kinerr.parse_run_config(CONFIG).fourier_spec.resolution_tolerance is None
     spec = kinerr.FourierSpec(resolution_tolerance=0.01)
     assert spec.resolution_tolerance == 0.01 and spec.band_limit == 10
+
+
+def test_findings_name_an_unresolved_band_limit():
+    """A band limit of 1 for a joint with a 30 degree spread leaves e^{2i theta} (|c_2| = 0.58) out:
+    the run says so in result.findings (what the CLI prints as a warning); at band limit 24 the
+    dropped harmonics are below 1e-30 and there is no warning."""
+    text = """\
+name: single-joint
+units: {length: m, angle: deg}
+chain: {links: [{length: 1, joint_error: {family: wrapped_normal, stddev: 30}}]}
+fourier: {band_limit: BAND}
+grids: {orientation: {count: 64}}
+"""
+    coarse = kinerr.execute_run(kinerr.parse_run_config(text.replace("BAND", "1"))).findings
+    bands = [f for f in coarse if f["check"] == "orientation_band"]
+    assert bands and bands[0]["severity"] == "warning"
+    assert bands[0]["field"].startswith("fourier.band_limit") and bands[0]["value"] > bands[0]["limit"]
+    fine = kinerr.execute_run(kinerr.parse_run_config(text.replace("BAND", "24"))).findings
+    assert not [f for f in fine if f["severity"] == "warning"], fine
