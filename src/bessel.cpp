@@ -429,7 +429,7 @@ class MillerStarts {
     return tables[i];
   }
   MillerStarts() = default;
-  double limit() const { return limit_; }
+  double limit() const { return static_cast<double>(starts_.size()) / kCellsPerUnit; }
   Index operator()(double x) const { return starts_[static_cast<std::size_t>(x * kCellsPerUnit)]; }
 
  private:
@@ -438,10 +438,8 @@ class MillerStarts {
                                          kCellsPerUnit)) {
     for (std::size_t cell = 0; cell < starts_.size(); ++cell)
       starts_[cell] = miller_start(n_top, static_cast<double>(cell + 1) / kCellsPerUnit);
-    limit_ = static_cast<double>(starts_.size()) / kCellsPerUnit;
   }
   std::vector<Index> starts_;
-  double limit_ = 0.0;
 };
 
 // Collects the backward recurrence into out[0..n_max]. A value stored before r rescalings is
@@ -719,7 +717,6 @@ inline void hankel_block(const Chunks<V>& x, int chunks, Chunks<V>& jm, Chunks<V
   }
 }
 
-// Orders 0..n_max <= min x from hankel_block's J_0, J_1 into rows out[kLanes c + l].
 // One vector's lanes into their rows at order n: a single vector store when the rows are
 // neighbours in an order-major table (consecutive arguments, the usual case), else lane by lane.
 template <class V>
@@ -738,6 +735,7 @@ inline void store_lanes(const Row* rows, bool packed, Index n, const V& v) {
   }
 }
 
+// Orders 0..n_max <= min x from hankel_block's J_0, J_1 into rows out[kLanes c + l].
 template <class V>
 inline void forward_block(Index n_max, const Chunks<V>& x, int chunks, Chunks<V>& jm, Chunks<V>& jc,
                           const Row* out) {
@@ -934,34 +932,30 @@ inline void fill_rows(Index n_max, const double* arguments, std::size_t count, d
   }
 }
 
-}  // namespace
-
 // The table kernels are built for several instruction sets (AVX-512, AVX2+FMA, baseline x86-64)
 // in four-lane vectors, the loader picking one (GNU ifunc, GCC only: clang rejects the four-lane
 // helpers' calling convention in a baseline build, so it gets two-lane vectors). `flatten`
-// inlines every helper into each version, so that none runs as a baseline out-of-line copy.
+// inlines every helper into each version, so that none runs as a baseline out-of-line copy. The
+// loop vectoriser is off for them: the code is in explicit vectors already, and GCC 12's crashes
+// on its per-lane loops in the AVX versions (internal compiler error in
+// vect_get_vec_defs_for_operand).
 #if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && !defined(__clang__) && \
     !defined(KINERR_NO_MULTIVERSIONING)
-namespace detail {
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"), flatten,
-               optimize("no-tree-loop-vectorize"))) void
-fill_bessel_rows(Index n_max, const double* arguments, std::size_t count, double* base,
-                 std::size_t argument_stride, std::size_t order_stride,
-                 const MillerStarts& starts) {
-  fill_rows<Vec4>(n_max, arguments, count, base, argument_stride, order_stride, starts);
-}
-}  // namespace detail
+#define KINERR_BESSEL_VERSIONS                                                          \
+  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"), flatten, \
+                 optimize("no-tree-loop-vectorize")))
+using TableVec = Vec4;
 #else
-namespace detail {
-void fill_bessel_rows(Index n_max, const double* arguments, std::size_t count, double* base,
-                      std::size_t argument_stride, std::size_t order_stride,
-                      const MillerStarts& starts) {
-  fill_rows<Vec2>(n_max, arguments, count, base, argument_stride, order_stride, starts);
-}
-}  // namespace detail
+#define KINERR_BESSEL_VERSIONS
+using TableVec = Vec2;
 #endif
 
-namespace {
+KINERR_BESSEL_VERSIONS void fill_bessel_rows(Index n_max, const double* arguments,
+                                             std::size_t count, double* base,
+                                             std::size_t argument_stride, std::size_t order_stride,
+                                             const MillerStarts& starts) {
+  fill_rows<TableVec>(n_max, arguments, count, base, argument_stride, order_stride, starts);
+}
 
 // ---------------------------------------------------------------------------------------------
 
@@ -995,9 +989,9 @@ bool check_arguments(std::span<const double> arguments) {
 void fill_table(Index max_order, std::span<const double> arguments, bool any_negative, double* base,
                 std::size_t argument_stride, std::size_t order_stride) {
   static const MillerStarts kNoStarts;  // long order ranges compute each start on its own
-  detail::fill_bessel_rows(
-      max_order, arguments.data(), arguments.size(), base, argument_stride, order_stride,
-      max_order <= kLongOrderRange ? MillerStarts::shared(max_order) : kNoStarts);
+  fill_bessel_rows(max_order, arguments.data(), arguments.size(), base, argument_stride,
+                   order_stride,
+                   max_order <= kLongOrderRange ? MillerStarts::shared(max_order) : kNoStarts);
   if (!any_negative) return;
   for (std::size_t i = 0; i < arguments.size(); ++i)
     if (std::signbit(arguments[i]))

@@ -85,7 +85,7 @@ class JointRotation final : public SE2Factor {
   void apply_right_nodes(const SE2SpectrumPlan& plan, std::size_t,
                          Eigen::MatrixXcd& rows) const override {
     const int m = plan.band_limit();
-    const auto c = coefficients_.get(m, [this](int n) { return orientation_coefficient(n); });
+    const auto c = coefficients(m);
     const auto nodes = static_cast<std::size_t>(rows.rows());
     for (int n = -m; n <= m; ++n) {
       const cd f = (*c)[static_cast<std::size_t>(n + m)];
@@ -97,7 +97,7 @@ class JointRotation final : public SE2Factor {
                   Eigen::MatrixXcd& product) const override {
     // F is diagonal: row n of the product is scaled by F_nn.
     const int m = plan.band_limit();
-    const auto c = coefficients_.get(m, [this](int n) { return orientation_coefficient(n); });
+    const auto c = coefficients(m);
     for (int n = -m; n <= m; ++n) product.row(n + m) *= (*c)[static_cast<std::size_t>(n + m)];
   }
   double row_cost(const SE2SpectrumPlan& plan) const override { return 2.0 * plan.dimension(); }
@@ -129,6 +129,10 @@ class JointRotation final : public SE2Factor {
  private:
   double nominal_angle_;
   AngleErrorModelPtr model_;
+  // F_nn = e^{i n theta0} c_n for |n| <= band, filled once per band limit.
+  std::shared_ptr<const std::vector<cd>> coefficients(int band) const {
+    return coefficients_.get(band, [this](int n) { return orientation_coefficient(n); });
+  }
   BandTable coefficients_;
 };
 
@@ -166,8 +170,8 @@ class FixedTransform final : public SE2Factor {
   void apply_right_nodes(const SE2SpectrumPlan& plan, std::size_t first_node,
                          Eigen::MatrixXcd& rows) const override {
     // entry(m, n) = (-i)^(m-n) e^{-i (m-n) phi} e^{i m theta} J_{m-n}(p r)
-    //             = beta_m J_{m-n}(p r) alpha^{-n},  alpha = -i e^{-i phi},  beta_m = alpha^m e^{i
-    //             m theta},
+    //             = beta_m J_{m-n}(p r) alpha^{-n},
+    // alpha = -i e^{-i phi}, beta_m = alpha^m e^{i m theta} (phases_beta, phases_scale),
     // so v F = ((v .* beta) J_toeplitz) .* alpha^{-n}: a real Toeplitz product per node between
     // two diagonal scalings, done column by column over the block's nodes at once. Two bands
     // keep it short: orders |m - n| beyond the block's translation bandwidth have

@@ -39,43 +39,6 @@ inline double lane_sum(const v4d& v) { return (v[0] + v[1]) + (v[2] + v[3]); }
 }  // namespace
 
 KINERR_MULTIVERSION
-void dot2_rows(const double* rows, const double* a, const double* b, std::size_t row_count,
-               std::size_t count, double* out_a, double* out_b) {
-  for (std::size_t n = 0; n < row_count; ++n) {
-    const double* row = rows + n * count;
-    const double* an = a + n * count;
-    const double* bn = b + n * count;
-    // Four accumulators per product: eight independent chains cover the FMA latency.
-    v4d sa0{}, sa1{}, sa2{}, sa3{}, sb0{}, sb1{}, sb2{}, sb3{};
-    std::size_t k = 0;
-    for (; k + 16 <= count; k += 16) {
-      const v4d r0 = KINERR_LOAD4(row + k), r1 = KINERR_LOAD4(row + k + 4),
-                r2 = KINERR_LOAD4(row + k + 8), r3 = KINERR_LOAD4(row + k + 12);
-      sa0 += r0 * KINERR_LOAD4(an + k);
-      sa1 += r1 * KINERR_LOAD4(an + k + 4);
-      sa2 += r2 * KINERR_LOAD4(an + k + 8);
-      sa3 += r3 * KINERR_LOAD4(an + k + 12);
-      sb0 += r0 * KINERR_LOAD4(bn + k);
-      sb1 += r1 * KINERR_LOAD4(bn + k + 4);
-      sb2 += r2 * KINERR_LOAD4(bn + k + 8);
-      sb3 += r3 * KINERR_LOAD4(bn + k + 12);
-    }
-    for (; k + 4 <= count; k += 4) {
-      const v4d r0 = KINERR_LOAD4(row + k);
-      sa0 += r0 * KINERR_LOAD4(an + k);
-      sb0 += r0 * KINERR_LOAD4(bn + k);
-    }
-    double tail_a = 0.0, tail_b = 0.0;
-    for (; k < count; ++k) {
-      tail_a += row[k] * an[k];
-      tail_b += row[k] * bn[k];
-    }
-    out_a[n] = lane_sum((sa0 + sa1) + (sa2 + sa3)) + tail_a;
-    out_b[n] = lane_sum((sb0 + sb1) + (sb2 + sb3)) + tail_b;
-  }
-}
-
-KINERR_MULTIVERSION
 void dot2_rows_radii(const double* rows, std::size_t radius_stride, std::size_t radii,
                      const double* a, const double* b, std::size_t row_count, std::size_t count,
                      double* out_a, double* out_b) {

@@ -12,14 +12,10 @@
 
 namespace kinerr::detail {
 
-/// For each row n < row_count: out_a[n] = sum_k rows[n count + k] a[n count + k] and out_b[n]
-/// likewise with b, k < count (two dot products sharing one row, row after row).
-void dot2_rows(const double* rows, const double* a, const double* b, std::size_t row_count,
-               std::size_t count, double* out_a, double* out_b);
-
-/// dot2_rows for `radii` consecutive blocks of rows (block j at rows + j radius_stride), sharing
-/// a and b; block j's sums go to out_a/out_b + j row_count. Four blocks at a time, each summed
-/// in the same order whatever its neighbours.
+/// Two dot products per table row, for `radii` blocks of row_count rows (block j at
+/// rows + j radius_stride, row n of it at + n count): out_a[j row_count + n] =
+/// sum_k row[k] a[n count + k] and out_b likewise with b, k < count. Four blocks at a time share
+/// each load of a and b; every block is summed in the same order whatever its neighbours.
 void dot2_rows_radii(const double* rows, std::size_t radius_stride, std::size_t radii,
                      const double* a, const double* b, std::size_t row_count, std::size_t count,
                      double* out_a, double* out_b);

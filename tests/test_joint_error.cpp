@@ -97,25 +97,13 @@ double wrapped_normal_pdf(double e, double s) {
   return sum / (std::sqrt(2 * pi) * s);
 }
 
-/// int_a^b f by composite Gauss-Legendre with 16 nodes per panel (nodes by Newton's method).
+/// int_a^b f by composite Gauss-Legendre with 16 nodes per panel (test_support's reference rule).
 double integrate(const std::function<double(double)>& f, double a, double b, int panels) {
   static const auto rule = [] {
-    constexpr int n = 16;
+    std::vector<double> x, w;
+    kinerr::testing::gauss_legendre(16, x, w);
     std::vector<std::pair<double, double>> nodes;
-    for (int i = 0; i < n; ++i) {
-      double x = std::cos(pi * (i + 0.75) / (n + 0.5)), dp = 0.0;
-      for (int it = 0; it < 50; ++it) {
-        double p0 = 1.0, p1 = x;
-        for (int k = 2; k <= n; ++k) {
-          const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
-          p0 = p1;
-          p1 = p2;
-        }
-        dp = n * (x * p1 - p0) / (x * x - 1.0);
-        x -= p1 / dp;
-      }
-      nodes.emplace_back(x, 2.0 / ((1.0 - x * x) * dp * dp));
-    }
+    for (std::size_t i = 0; i < x.size(); ++i) nodes.emplace_back(x[i], w[i]);
     return nodes;
   }();
   const double width = (b - a) / panels;

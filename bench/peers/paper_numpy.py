@@ -38,22 +38,11 @@ def link_bessel():
     return jv(np.arange(-2 * M, 2 * M + 1)[None, :], P[:, None] * L)
 
 
-def paper_marginal(sigma2):
-    n = np.arange(-M, M + 1)
-    k = n[:, None] - n[None, :]  # m - n
-    c = np.exp(-(n ** 2) * sigma2) * np.exp(1j * n * THETA0)
-    # eq. 9: rho_mn(p) = i^(n-m) J_{m-n}(p L) e^{i n theta0} c_n, for all p at once: (P, d, d),
-    # from the 4M + 1 distinct orders m - n (the matrix is Toeplitz in them)
-    link = (1j ** (-k))[None] * link_bessel()[:, k + 2 * M] * c[None, None, :]
-    row = (link @ link @ link)[:, M, :]  # row m = 0 of the chain product, (P, d)
-    nn = np.arange(0, M + 1)
-    # F_n(r) = sum_k mu_k row_k,n J_{-n}(p_k r), n >= 0, J_{-n} = (-1)^n J_n
-    bessel = jv(nn[None, None, :], R[:, None, None] * P[None, :, None])  # (R, P, M+1)
-    weighted = row[:, M:] * MU[:, None] * ((-1.0) ** nn)[None, :]
-    a = np.einsum("rpn,pn->rn", bessel, weighted) * (1j ** (-nn))[None, :]
-    angular = np.exp(-1j * np.outer(nn, PHI))  # (M+1, Phi)
-    scale = np.where(nn == 0, 1.0, 2.0)[None, :]
-    return ((a * scale) @ angular).real / (2 * np.pi)  # (R, Phi)
+def bessel_orders_jv(x, top):
+    """J_0..J_top(x) for an array x, shape (top + 1,) + x.shape, from scipy.special.jv on the whole
+    array (the issue's recipe)."""
+    n = np.arange(0, top + 1).reshape((top + 1,) + (1,) * x.ndim)
+    return jv(n, x[None])
 
 
 def bessel_orders_recurrence(x, top):
@@ -76,20 +65,28 @@ def bessel_orders_recurrence(x, top):
     return out
 
 
-def paper_marginal_recurrence(sigma2):
-    """paper_marginal with the synthesis' Bessel table from bessel_orders_recurrence."""
+def paper_marginal(sigma2, synthesis_bessel=bessel_orders_jv):
+    """The paper's marginal on the polar grid; synthesis_bessel(x, M) gives the synthesis' table."""
     n = np.arange(-M, M + 1)
-    k = n[:, None] - n[None, :]
+    k = n[:, None] - n[None, :]  # m - n
     c = np.exp(-(n ** 2) * sigma2) * np.exp(1j * n * THETA0)
+    # eq. 9: rho_mn(p) = i^(n-m) J_{m-n}(p L) e^{i n theta0} c_n, for all p at once: (P, d, d),
+    # from the 4M + 1 distinct orders m - n (the matrix is Toeplitz in them)
     link = (1j ** (-k))[None] * link_bessel()[:, k + 2 * M] * c[None, None, :]
-    row = (link @ link @ link)[:, M, :]
+    row = (link @ link @ link)[:, M, :]  # row m = 0 of the chain product, (P, d)
     nn = np.arange(0, M + 1)
-    bessel = bessel_orders_recurrence(R[:, None] * P[None, :], M)  # (M+1, R, P)
+    # F_n(r) = sum_k mu_k row_k,n J_{-n}(p_k r), n >= 0, J_{-n} = (-1)^n J_n
+    bessel = synthesis_bessel(R[:, None] * P[None, :], M)  # (M+1, R, P)
     weighted = row[:, M:] * MU[:, None] * ((-1.0) ** nn)[None, :]
     a = np.einsum("nrp,pn->rn", bessel, weighted) * (1j ** (-nn))[None, :]
-    angular = np.exp(-1j * np.outer(nn, PHI))
+    angular = np.exp(-1j * np.outer(nn, PHI))  # (M+1, Phi)
     scale = np.where(nn == 0, 1.0, 2.0)[None, :]
-    return ((a * scale) @ angular).real / (2 * np.pi)
+    return ((a * scale) @ angular).real / (2 * np.pi)  # (R, Phi)
+
+
+def paper_marginal_recurrence(sigma2):
+    """paper_marginal with the synthesis' Bessel table from bessel_orders_recurrence."""
+    return paper_marginal(sigma2, bessel_orders_recurrence)
 
 
 def median_time(fn, repeats):
