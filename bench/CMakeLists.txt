@@ -1,8 +1,8 @@
 find_package(benchmark REQUIRED)
 file(GLOB KINERR_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
 add_executable(kinerr_bench ${KINERR_BENCH_SOURCES})
-target_link_libraries(kinerr_bench PRIVATE kinerr::kinerr benchmark::benchmark_main)
+target_link_libraries(kinerr_bench PRIVATE kinerr::app benchmark::benchmark_main)
 
 # The resource cost model's constants, measured (docs/resources.md); needs only the library.
 add_executable(kinerr_calibrate_resources calibrate_resources.cpp)
-target_link_libraries(kinerr_calibrate_resources PRIVATE kinerr::kinerr)
+target_link_libraries(kinerr_calibrate_resources PRIVATE kinerr::app)

@@ -1,4 +1,4 @@
-// Accuracy path (include/kinerr/se2_accuracy.hpp) and exact reference (se2_exact.hpp) on the
+// Accuracy path (include/kinerr/se2/accuracy.hpp) and exact reference (se2/exact.hpp) on the
 // paper's cases: the Cartesian target grid (0.02 spacing over [-3.2, 3.2]^2, 320^2 point values)
 // from scratch on one thread, the paper's own resolution on the same grid for comparison, the
 // tolerance mode, and the exact density per point.
@@ -6,10 +6,10 @@
 
 #include <cmath>
 
-#include "kinerr/se2_accuracy.hpp"
-#include "kinerr/se2_exact.hpp"
-#include "kinerr/se2_spectrum.hpp"
-#include "kinerr/se2_synthesis.hpp"
+#include "kinerr/se2/accuracy.hpp"
+#include "kinerr/se2/exact.hpp"
+#include "kinerr/se2/spectrum.hpp"
+#include "kinerr/se2/synthesis.hpp"
 
 namespace {
 

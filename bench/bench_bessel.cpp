@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "kinerr/bessel.hpp"
+#include "kinerr/core/bessel.hpp"
 
 namespace {
 

@@ -3,8 +3,8 @@
 // the design loop: same grids and lengths, new error parameters every call.
 #include <benchmark/benchmark.h>
 
-#include "kinerr/se2_spectrum.hpp"
-#include "kinerr/se2_synthesis.hpp"
+#include "kinerr/se2/spectrum.hpp"
+#include "kinerr/se2/synthesis.hpp"
 
 namespace {
 

@@ -14,12 +14,12 @@
 #include <numbers>
 #include <vector>
 
-#include "kinerr/errors.hpp"
-#include "kinerr/se2_gaussian.hpp"
-#include "kinerr/se2_resolution.hpp"
-#include "kinerr/se2_sampling.hpp"
-#include "kinerr/se2_spectrum.hpp"
-#include "kinerr/se2_synthesis.hpp"
+#include "kinerr/core/errors.hpp"
+#include "kinerr/se2/gaussian.hpp"
+#include "kinerr/se2/resolution.hpp"
+#include "kinerr/se2/sampling.hpp"
+#include "kinerr/se2/spectrum.hpp"
+#include "kinerr/se2/synthesis.hpp"
 
 namespace {
 

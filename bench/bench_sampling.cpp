@@ -3,9 +3,9 @@
 
 #include <vector>
 
-#include "kinerr/grid.hpp"
-#include "kinerr/se2_chain.hpp"
-#include "kinerr/se2_sampling.hpp"
+#include "kinerr/core/grid.hpp"
+#include "kinerr/se2/chain.hpp"
+#include "kinerr/se2/sampling.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// kinerr_calibrate_resources: measures the cost model's constants (include/kinerr/resources.hpp)
+// kinerr_calibrate_resources: measures the cost model's constants (include/kinerr/app/resources.hpp)
 // on this machine. Each case isolates one constant; it runs the case on one thread, takes the
 // least of three wall times per method and prints the estimate with the current constants, the
 // measured time and their ratio, and the constant that would make the estimate exact
@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "kinerr/config.hpp"
-#include "kinerr/joint_error.hpp"
-#include "kinerr/resources.hpp"
-#include "kinerr/run.hpp"
+#include "kinerr/app/config.hpp"
+#include "kinerr/circle/joint_error.hpp"
+#include "kinerr/app/resources.hpp"
+#include "kinerr/app/run.hpp"
 
 namespace {
 

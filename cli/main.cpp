@@ -10,12 +10,12 @@
 #include <iostream>
 #include <sstream>
 
-#include "kinerr/config.hpp"
-#include "kinerr/errors.hpp"
-#include "kinerr/io.hpp"
-#include "kinerr/plot.hpp"
-#include "kinerr/run.hpp"
-#include "kinerr/se2_exact.hpp"
+#include "kinerr/app/config.hpp"
+#include "kinerr/core/errors.hpp"
+#include "kinerr/app/io.hpp"
+#include "kinerr/app/plot.hpp"
+#include "kinerr/app/run.hpp"
+#include "kinerr/se2/exact.hpp"
 #include "progress_bar.hpp"
 
 namespace {
@@ -64,7 +64,7 @@ int run_paper(const std::filesystem::path& out_dir) {
            "p_k = 0.2k (k = 1..300)\n"
            "Cartesian grid [-3.2, 3.2]^2, 160 x 160 cells; Fourier = point values at cell centres, "
            "brute force (60^3 quantile poses) and Monte Carlo (1e7) = cell averages; exact = the "
-           "change-of-variables reference (se2_exact.hpp), compared as point values with Fourier and as "
+           "change-of-variables reference (se2/exact.hpp), compared as point values with Fourier and as "
            "cell averages (3 x 3 sub-cell midpoints) with brute force and Monte Carlo\n\n";
   table << "sigma2  method        time [ms]   mass     most neg.   L1 vs brute  TV vs brute  L1 vs MC  L1 vs exact\n";
   nlohmann::json report;

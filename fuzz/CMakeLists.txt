@@ -10,7 +10,7 @@ endif()
 
 foreach(name fuzz_config fuzz_samples)
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE kinerr::kinerr)
+  target_link_libraries(${name} PRIVATE kinerr::app)
   # The link brings libFuzzer's main; the sanitizers come from KINERR_SANITIZE.
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   target_compile_definitions(${name} PRIVATE KINERR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -7,12 +7,12 @@
 #include <string>
 #include <vector>
 
-#include "kinerr/config.hpp"
-#include "kinerr/csv.hpp"
-#include "kinerr/errors.hpp"
-#include "kinerr/joint_error_families.hpp"
-#include "kinerr/random.hpp"
-#include "kinerr/se2_link_error.hpp"
+#include "kinerr/app/config.hpp"
+#include "kinerr/app/csv.hpp"
+#include "kinerr/core/errors.hpp"
+#include "kinerr/circle/joint_error_families.hpp"
+#include "kinerr/core/random.hpp"
+#include "kinerr/se2/link_error.hpp"
 
 namespace kinerr::fuzz {
 

@@ -16,7 +16,7 @@ pybind11_add_module(_core MODULE NO_EXTRAS
   src/sampling.cpp
   src/run.cpp
 )
-target_link_libraries(_core PRIVATE kinerr::kinerr)
+target_link_libraries(_core PRIVATE kinerr::app)
 target_compile_definitions(_core PRIVATE KINERR_VERSION="${PROJECT_VERSION}")
 set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${KINERR_PYTHON_PACKAGE_DIR})
 if(KINERR_IS_TOP_LEVEL)

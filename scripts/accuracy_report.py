@@ -269,7 +269,7 @@ def main():
       "several runs on one thread, from scratch (plan, spectrum, synthesis, grid). Total run "
       f"{(time.time() - started) / 60:.0f} min.")
     w("")
-    w("**Reference.** The exact density (include/kinerr/se2_exact.hpp): change of variables through "
+    w("**Reference.** The exact density (include/kinerr/se2/exact.hpp): change of variables through "
       "the 3R inverse kinematics, theta-quadrature with the inverse-square-root singularities "
       "substituted away (about 1e-11 relative; checked against a second, independent quadrature and "
       "by chi-square tests against seeded Monte Carlo in tests/test_exact.cpp).")

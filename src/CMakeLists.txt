@@ -1,35 +1,36 @@
+# Two libraries, one per side of the line between numerics and application:
+#   kinerr::kinerr  core/, circle/, se2/: the numerics (Eigen in its public interface);
+#   kinerr::app     app/: configurations, the run pipeline, files, pictures and resource limits
+#                   (yaml-cpp, Cairo, nlohmann/json), used by the CLI and the Python module.
+set(KINERR_WARNING_OPTIONS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+    $<$<BOOL:${KINERR_WARNINGS_AS_ERRORS}>:-Werror>)
+
 add_library(kinerr
-  bessel.cpp
-  config.cpp
-  csv.cpp
-  grid.cpp
-  io.cpp
-  joint_error.cpp
-  joint_error_families.cpp
-  parallel.cpp
-  plot.cpp
-  progress.cpp
-  quadrature.cpp
-  resources.cpp
-  run.cpp
-  se2_chain.cpp
-  se2_diagnostics.cpp
-  se2_accuracy.cpp
-  se2_exact.cpp
-  se2_queries.cpp
-  se2_gaussian.cpp
-  se2_link_error.cpp
-  se2_resolution.cpp
-  se2_sampling.cpp
-  se2_spectrum.cpp
-  se2_synthesis.cpp
-  simd_kernels.cpp
-  se2_tool_frame.cpp
+  core/bessel.cpp
+  core/grid.cpp
+  core/parallel.cpp
+  core/progress.cpp
+  core/quadrature.cpp
+  core/simd_kernels.cpp
+  circle/joint_error.cpp
+  circle/joint_error_families.cpp
+  se2/chain.cpp
+  se2/link_error.cpp
+  se2/spectrum.cpp
+  se2/synthesis.cpp
+  se2/exact.cpp
+  se2/accuracy.cpp
+  se2/resolution.cpp
+  se2/diagnostics.cpp
+  se2/gaussian.cpp
+  se2/sampling.cpp
+  se2/tool_frame.cpp
+  se2/queries.cpp
 )
 add_library(kinerr::kinerr ALIAS kinerr)
 # The Bessel kernels take square roots of positive values only: without errno, sqrt stays one
 # instruction.
-set_source_files_properties(bessel.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+set_source_files_properties(core/bessel.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 if(KINERR_ENABLE_OPENMP)
   find_package(OpenMP REQUIRED)
   target_link_libraries(kinerr PRIVATE OpenMP::OpenMP_CXX)
@@ -38,13 +39,31 @@ if(KINERR_ENABLE_OPENMP)
 endif()
 target_compile_features(kinerr PUBLIC cxx_std_20)
 set_target_properties(kinerr PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_include_directories(kinerr PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(kinerr
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kinerr
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp PkgConfig::CAIRO Threads::Threads)
+  PRIVATE Threads::Threads)
 if(KINERR_IS_TOP_LEVEL)
-  target_compile_options(kinerr PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
-    -Wno-sign-conversion $<$<BOOL:${KINERR_WARNINGS_AS_ERRORS}>:-Werror>)
+  target_compile_options(kinerr PRIVATE ${KINERR_WARNING_OPTIONS})
+endif()
+
+add_library(kinerr_app
+  app/csv.cpp
+  app/config.cpp
+  app/resources.cpp
+  app/run.cpp
+  app/io.cpp
+  app/plot.cpp
+)
+add_library(kinerr::app ALIAS kinerr_app)
+set_target_properties(kinerr_app PROPERTIES EXPORT_NAME app POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(kinerr_app
+  PUBLIC kinerr::kinerr
+  PRIVATE yaml-cpp PkgConfig::CAIRO Threads::Threads)
+target_include_directories(kinerr_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+if(KINERR_IS_TOP_LEVEL)
+  target_compile_options(kinerr_app PRIVATE ${KINERR_WARNING_OPTIONS})
 endif()

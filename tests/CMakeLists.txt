@@ -6,7 +6,7 @@ file(GLOB KINERR_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test
 foreach(source IN LISTS KINERR_TEST_SOURCES)
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE kinerr::kinerr GTest::gtest_main GTest::gmock)
+  target_link_libraries(${name} PRIVATE kinerr::app GTest::gtest_main GTest::gmock)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     KINERR_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
@@ -25,7 +25,7 @@ if(TARGET kinerr_cli)
 endif()
 
 # `cmake --install` into a temporary prefix, then a downstream project (tests/consume) that
-# find_package(kinerr)s it, links kinerr::kinerr and checks its own result.
+# find_package(kinerr)s it, links kinerr::app and checks its own result.
 if(KINERR_INSTALL)
   add_test(NAME install_and_consume
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consume/run_consume.sh ${CMAKE_COMMAND}

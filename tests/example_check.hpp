@@ -8,9 +8,9 @@
 #include <iostream>
 #include <string>
 
-#include "kinerr/config.hpp"
-#include "kinerr/run.hpp"
-#include "kinerr/se2_queries.hpp"
+#include "kinerr/app/config.hpp"
+#include "kinerr/app/run.hpp"
+#include "kinerr/se2/queries.hpp"
 
 namespace kinerr::testing {
 

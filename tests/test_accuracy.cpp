@@ -1,4 +1,4 @@
-// Accuracy of the Fourier position density (include/kinerr/se2_accuracy.hpp): windows, the
+// Accuracy of the Fourier position density (include/kinerr/se2/accuracy.hpp): windows, the
 // hybrid p-rule against a closed-form Bessel integral, the singular terms' transforms and
 // physical functions against independent quadratures, the boundary coefficient and the fitted
 // fold coefficients against the exact density's limits, the accurate density against the exact
@@ -12,11 +12,11 @@
 #include <numbers>
 #include <vector>
 
-#include "kinerr/errors.hpp"
-#include "kinerr/joint_error_families.hpp"
-#include "kinerr/se2_accuracy.hpp"
-#include "kinerr/se2_exact.hpp"
-#include "kinerr/se2_spectrum.hpp"
+#include "kinerr/core/errors.hpp"
+#include "kinerr/circle/joint_error_families.hpp"
+#include "kinerr/se2/accuracy.hpp"
+#include "kinerr/se2/exact.hpp"
+#include "kinerr/se2/spectrum.hpp"
 #include "test_support.hpp"
 
 namespace {

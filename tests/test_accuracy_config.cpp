@@ -5,10 +5,10 @@
 
 #include <string>
 
-#include "kinerr/config.hpp"
-#include "kinerr/errors.hpp"
-#include "kinerr/run.hpp"
-#include "kinerr/se2_exact.hpp"
+#include "kinerr/app/config.hpp"
+#include "kinerr/core/errors.hpp"
+#include "kinerr/app/run.hpp"
+#include "kinerr/se2/exact.hpp"
 
 namespace {
 

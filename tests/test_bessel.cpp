@@ -25,8 +25,8 @@
 #include <string>
 #include <vector>
 
-#include "kinerr/bessel.hpp"
-#include "kinerr/errors.hpp"
+#include "kinerr/core/bessel.hpp"
+#include "kinerr/core/errors.hpp"
 #include "test_support.hpp"
 
 namespace {

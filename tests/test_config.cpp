@@ -6,11 +6,11 @@
 #include <numbers>
 #include <string>
 
-#include "kinerr/config.hpp"
-#include "kinerr/errors.hpp"
-#include "kinerr/joint_error_families.hpp"
-#include "kinerr/run.hpp"
-#include "kinerr/se2_link_error.hpp"
+#include "kinerr/app/config.hpp"
+#include "kinerr/core/errors.hpp"
+#include "kinerr/circle/joint_error_families.hpp"
+#include "kinerr/app/run.hpp"
+#include "kinerr/se2/link_error.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// Error control of the Fourier position density (include/kinerr/se2_accuracy.hpp,
+// Error control of the Fourier position density (include/kinerr/se2/accuracy.hpp,
 // controlled_position()): on every case the true L1 error, against the exact reference or a run
 // at 8 x p_max with a larger band limit, lies below the reported estimate and not more than 10x
 // below it.
@@ -9,11 +9,11 @@
 #include <numbers>
 #include <vector>
 
-#include "kinerr/errors.hpp"
-#include "kinerr/joint_error_families.hpp"
-#include "kinerr/se2_accuracy.hpp"
-#include "kinerr/se2_exact.hpp"
-#include "kinerr/se2_link_error.hpp"
+#include "kinerr/core/errors.hpp"
+#include "kinerr/circle/joint_error_families.hpp"
+#include "kinerr/se2/accuracy.hpp"
+#include "kinerr/se2/exact.hpp"
+#include "kinerr/se2/link_error.hpp"
 
 namespace {
 

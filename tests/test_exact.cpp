@@ -1,4 +1,4 @@
-// Exact references (include/kinerr/se2_exact.hpp): the canonical form against the chain's own
+// Exact references (include/kinerr/se2/exact.hpp): the canonical form against the chain's own
 // forward kinematics, the 2R/3R position densities and the 3R full density against large seeded
 // Monte Carlo runs by chi-square tests on bins in which the singularities are substituted away,
 // the 3R marginal against an independent quadrature (conditioning on the shoulder angle instead
@@ -13,13 +13,13 @@
 #include <numbers>
 #include <vector>
 
-#include "kinerr/errors.hpp"
-#include "kinerr/joint_error.hpp"
-#include "kinerr/joint_error_families.hpp"
-#include "kinerr/random.hpp"
-#include "kinerr/se2_chain.hpp"
-#include "kinerr/se2_exact.hpp"
-#include "kinerr/se2_link_error.hpp"
+#include "kinerr/core/errors.hpp"
+#include "kinerr/circle/joint_error.hpp"
+#include "kinerr/circle/joint_error_families.hpp"
+#include "kinerr/core/random.hpp"
+#include "kinerr/se2/chain.hpp"
+#include "kinerr/se2/exact.hpp"
+#include "kinerr/se2/link_error.hpp"
 #include "test_support.hpp"
 
 namespace {

@@ -23,13 +23,13 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "kinerr/config.hpp"
-#include "kinerr/errors.hpp"
-#include "kinerr/joint_error.hpp"
-#include "kinerr/run.hpp"
-#include "kinerr/se2_diagnostics.hpp"
-#include "kinerr/se2_queries.hpp"
-#include "kinerr/se2_resolution.hpp"
+#include "kinerr/app/config.hpp"
+#include "kinerr/core/errors.hpp"
+#include "kinerr/circle/joint_error.hpp"
+#include "kinerr/app/run.hpp"
+#include "kinerr/se2/diagnostics.hpp"
+#include "kinerr/se2/queries.hpp"
+#include "kinerr/se2/resolution.hpp"
 
 namespace {
 

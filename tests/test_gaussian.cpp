@@ -15,13 +15,13 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
-#include "kinerr/errors.hpp"
-#include "kinerr/grid.hpp"
-#include "kinerr/joint_error.hpp"
-#include "kinerr/joint_error_families.hpp"
-#include "kinerr/random.hpp"
-#include "kinerr/se2_gaussian.hpp"
-#include "kinerr/se2_resolution.hpp"
+#include "kinerr/core/errors.hpp"
+#include "kinerr/core/grid.hpp"
+#include "kinerr/circle/joint_error.hpp"
+#include "kinerr/circle/joint_error_families.hpp"
+#include "kinerr/core/random.hpp"
+#include "kinerr/se2/gaussian.hpp"
+#include "kinerr/se2/resolution.hpp"
 #include "test_support.hpp"
 
 namespace {

@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
-#include "kinerr/errors.hpp"
-#include "kinerr/grid.hpp"
-#include "kinerr/io.hpp"
+#include "kinerr/core/errors.hpp"
+#include "kinerr/core/grid.hpp"
+#include "kinerr/app/io.hpp"
 
 namespace fs = std::filesystem;
 using kinerr::decode_npy;

@@ -1,4 +1,4 @@
-// Joint error models (include/kinerr/joint_error.hpp): the wrapped normal in both conventions
+// Joint error models (include/kinerr/circle/joint_error.hpp): the wrapped normal in both conventions
 // (docs/conventions.md, "The wrapped Gaussian: eq. 8 contradicts itself") against independent
 // references: numerical quadrature of the pdf, a sum of normal images written here, the empirical
 // characteristic function of seeded samples, and the closed forms exp(-n^2 s^2 / 2) and the
@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
-#include "kinerr/errors.hpp"
-#include "kinerr/joint_error.hpp"
-#include "kinerr/random.hpp"
+#include "kinerr/core/errors.hpp"
+#include "kinerr/circle/joint_error.hpp"
+#include "kinerr/core/random.hpp"
 #include "test_support.hpp"
 
 namespace {

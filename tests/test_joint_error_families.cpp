@@ -1,4 +1,4 @@
-// Joint error families (include/kinerr/joint_error_families.hpp): for every family, pdf,
+// Joint error families (include/kinerr/circle/joint_error_families.hpp): for every family, pdf,
 // Fourier coefficients, cdf, quantile and sampling are checked against each other and against
 // references written here: Romberg integration of the pdf on pieces between its breakpoints,
 // closed forms (sinc, rho^n, std::cyl_bessel_i ratios, the defining sums of mixtures and kernel
@@ -15,10 +15,10 @@
 #include <string>
 #include <vector>
 
-#include "kinerr/errors.hpp"
-#include "kinerr/joint_error_families.hpp"
-#include "kinerr/random.hpp"
-#include "kinerr/se2.hpp"
+#include "kinerr/core/errors.hpp"
+#include "kinerr/circle/joint_error_families.hpp"
+#include "kinerr/core/random.hpp"
+#include "kinerr/se2/group.hpp"
 #include "test_support.hpp"
 
 namespace {

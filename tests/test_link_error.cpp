@@ -1,4 +1,4 @@
-// Link errors (se2_link_error.hpp) and the tool-frame factors (se2_tool_frame.hpp): Fourier
+// Link errors (se2/link_error.hpp) and the tool-frame factors (se2/tool_frame.hpp): Fourier
 // matrices against quadrature of the definition F(p) = E[U(g^{-1}, p)] written here with
 // std::cyl_bessel_j or se2_iur(); batched products against the dense matrices; the tool-frame
 // identity g = g_nom c_1 ... c_K on explicit error values; twisted transforms; position densities
@@ -12,16 +12,16 @@
 #include <numbers>
 #include <vector>
 
-#include "kinerr/csv.hpp"
-#include "kinerr/errors.hpp"
-#include "kinerr/grid.hpp"
-#include "kinerr/joint_error_families.hpp"
-#include "kinerr/se2_chain.hpp"
-#include "kinerr/se2_link_error.hpp"
-#include "kinerr/se2_sampling.hpp"
-#include "kinerr/se2_spectrum.hpp"
-#include "kinerr/se2_synthesis.hpp"
-#include "kinerr/se2_tool_frame.hpp"
+#include "kinerr/app/csv.hpp"
+#include "kinerr/core/errors.hpp"
+#include "kinerr/core/grid.hpp"
+#include "kinerr/circle/joint_error_families.hpp"
+#include "kinerr/se2/chain.hpp"
+#include "kinerr/se2/link_error.hpp"
+#include "kinerr/se2/sampling.hpp"
+#include "kinerr/se2/spectrum.hpp"
+#include "kinerr/se2/synthesis.hpp"
+#include "kinerr/se2/tool_frame.hpp"
 #include "test_support.hpp"
 
 namespace {

@@ -12,15 +12,15 @@
 #include <string>
 #include <vector>
 
-#include "kinerr/errors.hpp"
-#include "kinerr/grid.hpp"
-#include "kinerr/joint_error.hpp"
-#include "kinerr/joint_error_families.hpp"
-#include "kinerr/se2_gaussian.hpp"
-#include "kinerr/se2_resolution.hpp"
-#include "kinerr/se2_sampling.hpp"
-#include "kinerr/se2_spectrum.hpp"
-#include "kinerr/se2_synthesis.hpp"
+#include "kinerr/core/errors.hpp"
+#include "kinerr/core/grid.hpp"
+#include "kinerr/circle/joint_error.hpp"
+#include "kinerr/circle/joint_error_families.hpp"
+#include "kinerr/se2/gaussian.hpp"
+#include "kinerr/se2/resolution.hpp"
+#include "kinerr/se2/sampling.hpp"
+#include "kinerr/se2/spectrum.hpp"
+#include "kinerr/se2/synthesis.hpp"
 #include "test_support.hpp"
 
 namespace {

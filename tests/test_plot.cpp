@@ -1,6 +1,6 @@
 // Figures: PNGs are written, read back and checked pixel by pixel against densities whose
 // shape and position the test knows (Gaussian bumps, cell patterns, functions linear in r).
-#include "kinerr/plot.hpp"
+#include "kinerr/app/plot.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,8 +14,8 @@
 #include <random>
 #include <string>
 
-#include "kinerr/errors.hpp"
-#include "kinerr/grid.hpp"
+#include "kinerr/core/errors.hpp"
+#include "kinerr/core/grid.hpp"
 
 namespace kinerr {
 namespace {
@@ -61,7 +61,7 @@ int channel_distance(Rgb a, Rgb b) {
 // Relative luminance (Rec. 709 weights on gamma-encoded channels): enough to order colours.
 double luminance(Rgb c) { return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b; }
 
-// Independent data -> pixel mapping from the layout contract in plot.hpp.
+// Independent data -> pixel mapping from the layout contract in app/plot.hpp.
 struct PixelMap {
   PixelRect rect;
   double x_min, x_max, y_min, y_max;

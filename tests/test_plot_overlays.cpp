@@ -1,4 +1,4 @@
-// Density-figure overlays (plot.hpp): contour lines at given density levels and polylines (the
+// Density-figure overlays (app/plot.hpp): contour lines at given density levels and polylines (the
 // nominal arm with its joints), read back from the PNG and checked at the pixels where they must
 // be and must not be.
 #include <gtest/gtest.h>
@@ -8,9 +8,9 @@
 #include <numbers>
 #include <string>
 
-#include "kinerr/errors.hpp"
-#include "kinerr/grid.hpp"
-#include "kinerr/plot.hpp"
+#include "kinerr/core/errors.hpp"
+#include "kinerr/core/grid.hpp"
+#include "kinerr/app/plot.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// Tolerance queries (se2_queries.hpp): the closed-form disc probability against the synthesized
+// Tolerance queries (se2/queries.hpp): the closed-form disc probability against the synthesized
 // density integrated over the disc by a polar Gauss rule; moments against the closed form of a
 // one-link arm; the joint (disc x orientation window) probability computed two independent ways
 // (integer rows in the base frame, twisted transforms with oscillatory weights in the tool
@@ -11,12 +11,12 @@
 #include <numbers>
 #include <vector>
 
-#include "kinerr/errors.hpp"
-#include "kinerr/joint_error_families.hpp"
-#include "kinerr/se2_chain.hpp"
-#include "kinerr/se2_link_error.hpp"
-#include "kinerr/se2_queries.hpp"
-#include "kinerr/se2_synthesis.hpp"
+#include "kinerr/core/errors.hpp"
+#include "kinerr/circle/joint_error_families.hpp"
+#include "kinerr/se2/chain.hpp"
+#include "kinerr/se2/link_error.hpp"
+#include "kinerr/se2/queries.hpp"
+#include "kinerr/se2/synthesis.hpp"
 #include "test_support.hpp"
 
 namespace {

@@ -15,13 +15,13 @@
 #include <thread>
 #include <vector>
 
-#include "kinerr/config.hpp"
-#include "kinerr/errors.hpp"
-#include "kinerr/progress.hpp"
-#include "kinerr/resources.hpp"
-#include "kinerr/run.hpp"
-#include "kinerr/se2_sampling.hpp"
-#include "kinerr/se2_spectrum.hpp"
+#include "kinerr/app/config.hpp"
+#include "kinerr/core/errors.hpp"
+#include "kinerr/core/progress.hpp"
+#include "kinerr/app/resources.hpp"
+#include "kinerr/app/run.hpp"
+#include "kinerr/se2/sampling.hpp"
+#include "kinerr/se2/spectrum.hpp"
 
 namespace kinerr {
 namespace {

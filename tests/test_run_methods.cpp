@@ -7,11 +7,11 @@
 #include <numbers>
 #include <string>
 
-#include "kinerr/config.hpp"
-#include "kinerr/errors.hpp"
-#include "kinerr/joint_error_families.hpp"
-#include "kinerr/run.hpp"
-#include "kinerr/se2_gaussian.hpp"
+#include "kinerr/app/config.hpp"
+#include "kinerr/core/errors.hpp"
+#include "kinerr/circle/joint_error_families.hpp"
+#include "kinerr/app/run.hpp"
+#include "kinerr/se2/gaussian.hpp"
 
 namespace {
 

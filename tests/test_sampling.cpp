@@ -12,13 +12,13 @@
 #include <string>
 #include <vector>
 
-#include "kinerr/errors.hpp"
-#include "kinerr/grid.hpp"
-#include "kinerr/joint_error.hpp"
-#include "kinerr/random.hpp"
-#include "kinerr/se2.hpp"
-#include "kinerr/se2_chain.hpp"
-#include "kinerr/se2_sampling.hpp"
+#include "kinerr/core/errors.hpp"
+#include "kinerr/core/grid.hpp"
+#include "kinerr/circle/joint_error.hpp"
+#include "kinerr/core/random.hpp"
+#include "kinerr/se2/group.hpp"
+#include "kinerr/se2/chain.hpp"
+#include "kinerr/se2/sampling.hpp"
 #include "test_support.hpp"
 
 namespace {

@@ -11,7 +11,7 @@
 #include <tuple>
 #include <vector>
 
-#include "kinerr/se2.hpp"
+#include "kinerr/se2/group.hpp"
 #include "test_support.hpp"
 
 namespace {

@@ -1,4 +1,4 @@
-// SE(2) Fourier spectra (include/kinerr/se2_spectrum.hpp, paper section 2.2 and eqs. 2, 4, 9):
+// SE(2) Fourier spectra (include/kinerr/se2/spectrum.hpp, paper section 2.2 and eqs. 2, 4, 9):
 // the IUR against eq. 4 written here with std::cyl_bessel_j, its homomorphism and unitarity, the
 // closed-form link transform against direct quadrature of eq. 2, the convolution order against an
 // independent Monte Carlo, the position row and orientation coefficients, and the radial rules.
@@ -15,12 +15,12 @@
 #include <string>
 #include <vector>
 
-#include "kinerr/errors.hpp"
-#include "kinerr/joint_error.hpp"
-#include "kinerr/random.hpp"
-#include "kinerr/se2.hpp"
-#include "kinerr/se2_chain.hpp"
-#include "kinerr/se2_spectrum.hpp"
+#include "kinerr/core/errors.hpp"
+#include "kinerr/circle/joint_error.hpp"
+#include "kinerr/core/random.hpp"
+#include "kinerr/se2/group.hpp"
+#include "kinerr/se2/chain.hpp"
+#include "kinerr/se2/spectrum.hpp"
 #include "test_support.hpp"
 
 namespace {

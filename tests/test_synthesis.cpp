@@ -1,4 +1,4 @@
-// Inverse transforms on grids (include/kinerr/se2_synthesis.hpp): unit mass of every marginal and
+// Inverse transforms on grids (include/kinerr/se2/synthesis.hpp): unit mass of every marginal and
 // the paper rule's mass deficit, interpolated vs direct evaluation, polar vs Cartesian synthesis,
 // the position marginal and the full density against independent Monte Carlo written here, the
 // convolution order, and the orientation marginal against the exact wrapped normal.
@@ -15,14 +15,14 @@
 #include <string>
 #include <vector>
 
-#include "kinerr/errors.hpp"
-#include "kinerr/grid.hpp"
-#include "kinerr/joint_error.hpp"
-#include "kinerr/random.hpp"
-#include "kinerr/se2.hpp"
-#include "kinerr/se2_chain.hpp"
-#include "kinerr/se2_spectrum.hpp"
-#include "kinerr/se2_synthesis.hpp"
+#include "kinerr/core/errors.hpp"
+#include "kinerr/core/grid.hpp"
+#include "kinerr/circle/joint_error.hpp"
+#include "kinerr/core/random.hpp"
+#include "kinerr/se2/group.hpp"
+#include "kinerr/se2/chain.hpp"
+#include "kinerr/se2/spectrum.hpp"
+#include "kinerr/se2/synthesis.hpp"
 #include "test_support.hpp"
 
 namespace {

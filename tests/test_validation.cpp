@@ -16,11 +16,11 @@
 
 #include <unistd.h>
 
-#include "kinerr/config.hpp"
-#include "kinerr/csv.hpp"
-#include "kinerr/errors.hpp"
-#include "kinerr/joint_error_families.hpp"
-#include "kinerr/run.hpp"
+#include "kinerr/app/config.hpp"
+#include "kinerr/app/csv.hpp"
+#include "kinerr/core/errors.hpp"
+#include "kinerr/circle/joint_error_families.hpp"
+#include "kinerr/app/run.hpp"
 
 namespace {
 

@@ -25,13 +25,13 @@
 
 #include <nlohmann/json.hpp>
 
-#include "kinerr/grid.hpp"
-#include "kinerr/io.hpp"
-#include "kinerr/se2_accuracy.hpp"
-#include "kinerr/se2_exact.hpp"
-#include "kinerr/se2_sampling.hpp"
-#include "kinerr/se2_spectrum.hpp"
-#include "kinerr/se2_synthesis.hpp"
+#include "kinerr/core/grid.hpp"
+#include "kinerr/app/io.hpp"
+#include "kinerr/se2/accuracy.hpp"
+#include "kinerr/se2/exact.hpp"
+#include "kinerr/se2/sampling.hpp"
+#include "kinerr/se2/spectrum.hpp"
+#include "kinerr/se2/synthesis.hpp"
 
 namespace {
 

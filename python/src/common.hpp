@@ -14,10 +14,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "kinerr/grid.hpp"
-#include "kinerr/joint_error.hpp"
-#include "kinerr/se2_chain.hpp"
-#include "kinerr/se2_link_error.hpp"
+#include "kinerr/core/grid.hpp"
+#include "kinerr/circle/joint_error.hpp"
+#include "kinerr/se2/chain.hpp"
+#include "kinerr/se2/link_error.hpp"
 
 namespace kinerr::python {
 

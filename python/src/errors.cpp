@@ -1,6 +1,6 @@
 // kinerr's C++ exceptions as Python exceptions. str(exception) is the C++ what(), the text the CLI
 // prints after "kinerr: "; `field` (and `file` for ConfigError) are attributes as well.
-#include "kinerr/errors.hpp"
+#include "kinerr/core/errors.hpp"
 #include "common.hpp"
 
 namespace kinerr::python {

@@ -1,10 +1,10 @@
 // The Fourier method: p-grid quadratures, the spectrum plan and chain product, and the syntheses
 // (polar grid, arbitrary points, orientation, full density); Bessel functions and the IUR.
 #include "common.hpp"
-#include "kinerr/bessel.hpp"
-#include "kinerr/errors.hpp"
-#include "kinerr/se2_spectrum.hpp"
-#include "kinerr/se2_synthesis.hpp"
+#include "kinerr/core/bessel.hpp"
+#include "kinerr/core/errors.hpp"
+#include "kinerr/se2/spectrum.hpp"
+#include "kinerr/se2/synthesis.hpp"
 
 namespace kinerr::python {
 

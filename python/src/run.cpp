@@ -1,7 +1,7 @@
 // Configurations (YAML) and the run pipeline that `kinerr run` and `kinerr paper` execute.
-#include "kinerr/run.hpp"
+#include "kinerr/app/run.hpp"
 #include "common.hpp"
-#include "kinerr/config.hpp"
+#include "kinerr/app/config.hpp"
 
 namespace kinerr::python {
 

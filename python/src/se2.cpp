@@ -2,9 +2,9 @@
 #include <sstream>
 
 #include "common.hpp"
-#include "kinerr/errors.hpp"
-#include "kinerr/random.hpp"
-#include "kinerr/se2.hpp"
+#include "kinerr/core/errors.hpp"
+#include "kinerr/core/random.hpp"
+#include "kinerr/se2/group.hpp"
 
 namespace kinerr::python {
 

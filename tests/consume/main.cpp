@@ -3,9 +3,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include <kinerr/config.hpp>
-#include <kinerr/grid.hpp>
-#include <kinerr/run.hpp>
+#include <kinerr/app/config.hpp>
+#include <kinerr/core/grid.hpp>
+#include <kinerr/app/run.hpp>
 
 // The arm as `kinerr run` reads it (docs/config.md).
 constexpr const char* kArm = R"(

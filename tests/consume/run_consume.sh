@@ -25,7 +25,7 @@ for file in CMakeLists.txt main.cpp; do
 done
 
 "$cmake_command" --install "$build_dir" --prefix "$work/prefix" > "$work/install.log"
-for f in include/kinerr/run.hpp lib/libkinerr.a lib/cmake/kinerr/kinerrConfig.cmake \
+for f in include/kinerr/app/run.hpp lib/libkinerr.a lib/cmake/kinerr/kinerrConfig.cmake \
          lib/cmake/kinerr/kinerrConfigVersion.cmake lib/cmake/kinerr/kinerrTargets.cmake; do
   [ -e "$work/prefix/$f" ] || { echo "FAIL: the install has no $f"; ls -R "$work/prefix"; exit 1; }
 done

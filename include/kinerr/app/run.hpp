@@ -1,0 +1,67 @@
+#pragma once
+// One run: a configuration in, densities of every enabled method on every requested grid out,
+// with timings and the comparisons between methods; then files and pictures. This is what
+// `kinerr run` and `kinerr paper` execute, and what the Python module exposes.
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "kinerr/app/config.hpp"
+#include "kinerr/core/grid.hpp"
+#include "kinerr/core/progress.hpp"
+#include "kinerr/se2/diagnostics.hpp"
+#include "kinerr/se2/queries.hpp"
+
+namespace kinerr {
+
+struct RunResult {
+  RunConfig config;
+  /// densities[method][grid], method in {fourier, brute_force, monte_carlo}, grid in
+  /// {cartesian, polar, orientation, full}.
+  std::map<std::string, std::map<std::string, GridDensity>> densities;
+  /// Wall time of each method in seconds (all its grids, plan included).
+  std::map<std::string, double> seconds;
+  /// The configuration's queries answered from the Fourier transform, and their Monte Carlo
+  /// counterparts when Monte Carlo is enabled.
+  std::optional<QueryAnswers> queries;
+  std::optional<QueryMonteCarlo> query_monte_carlo;
+  /// What the resolution assessment (se2/diagnostics.hpp) found about the Fourier results: notes
+  /// and warnings (with fourier.unresolved: error a warning is thrown instead).
+  std::vector<ResolutionFinding> findings;
+};
+
+/// The grids a configuration asks for, empty (values allocated, zero).
+std::map<std::string, GridDensity> make_grids(const RunConfig& config);
+
+/// Runs every enabled method on every grid. The run's estimated memory and time (estimate_run())
+/// are checked against config.limits first; the Fourier settings are assessed before and the
+/// Fourier densities after the computation (assess_resolution, assess_densities).
+/// @throws ResourceLimit for a run beyond the limits (check_resources()); InvalidInput naming
+/// the field for a finding of severity error (non-finite values), and for a warning when
+/// fourier.unresolved is error.
+RunResult execute_run(const RunConfig& config);
+/// The same, reporting progress: Monte Carlo per sample, brute force per pose, the other methods
+/// as one unit each (tasks named like the methods, "monte_carlo_queries" for the query check).
+/// The results are those of execute_run(config).
+RunResult execute_run(const RunConfig& config, const ProgressCallback& progress);
+
+/// Per grid: mass and most negative value of each method, L1 and L-infinity between each pair.
+nlohmann::json compare_methods(const RunResult& result);
+
+/// The short table `kinerr run` prints.
+std::string format_summary(const RunResult& result);
+
+/// Writes the outputs the configuration enables into `directory`: STEM.npy/.json per density
+/// (STEM = NAME-METHOD-GRID), NAME-position.png, NAME-orientation.png and NAME-report.json.
+/// @throws OutputError.
+void write_run_outputs(const RunResult& result, const std::filesystem::path& directory);
+
+/// The paper's section-4 example as a configuration: three unit links, theta0 = 30 deg,
+/// wrapped-normal joints in the paper's eq. 9 convention with parameter sigma2, M = 10,
+/// p_k = 0.2 k (k = 1..300), brute force with 60 quantile samples per joint, Monte Carlo 1e7.
+RunConfig paper_run_config(double sigma2);
+
+}  // namespace kinerr

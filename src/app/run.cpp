@@ -1,0 +1,417 @@
+#include "kinerr/app/run.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <numbers>
+#include <sstream>
+
+#include "kinerr/core/errors.hpp"
+#include "kinerr/app/io.hpp"
+#include "kinerr/app/plot.hpp"
+#include "kinerr/app/resources.hpp"
+#include "kinerr/se2/accuracy.hpp"
+#include "kinerr/se2/exact.hpp"
+#include "kinerr/se2/gaussian.hpp"
+#include "kinerr/se2/resolution.hpp"
+#include "kinerr/se2/sampling.hpp"
+#include "kinerr/se2/spectrum.hpp"
+#include "kinerr/se2/synthesis.hpp"
+
+namespace kinerr {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+GridDensity cartesian_from_spec(const CartesianGridSpec& spec, const std::string& unit) {
+  GridDensity d;
+  d.kind = GridKind::cartesian_xy;
+  const double dx = (spec.x_max - spec.x_min) / static_cast<double>(spec.x_count);
+  const double dy = (spec.y_max - spec.y_min) / static_cast<double>(spec.y_count);
+  d.axes = {{"x", unit, spec.x_min + 0.5 * dx, dx, spec.x_count},
+            {"y", unit, spec.y_min + 0.5 * dy, dy, spec.y_count}};
+  d.allocate();
+  return d;
+}
+
+double max_corner_radius(const GridDensity& grid) {
+  double r = 0.0;
+  const Axis &x = grid.axes[0], &y = grid.axes[1];
+  for (double u : {x.value(0), x.value(x.count - 1)})
+    for (double v : {y.value(0), y.value(y.count - 1)}) r = std::max(r, std::hypot(u, v));
+  return std::max(r, 1e-9);
+}
+
+const char* method_title(const std::string& method) {
+  if (method == "fourier") return "Fourier (SE(2) convolution)";
+  if (method == "brute_force") return "Brute force";
+  if (method == "monte_carlo") return "Monte Carlo";
+  if (method == "exact") return "Exact";
+  if (method == "gaussian_first_order") return "Gaussian, first order";
+  if (method == "gaussian_second_order") return "Gaussian, second order";
+  return "?";
+}
+
+/// The tolerance mode's error estimate (fourier.tolerance), without its search log; null if none.
+nlohmann::json fourier_error_estimate(const RunResult& result) {
+  const auto it = result.densities.find("fourier");
+  if (it == result.densities.end()) return nullptr;
+  for (const auto& [grid, density] : it->second)
+    if (density.parameters.contains("error_estimate")) {
+      nlohmann::json estimate = density.parameters["error_estimate"];
+      estimate.erase("rationale");
+      return estimate;
+    }
+  return nullptr;
+}
+
+/// Appends findings to the result; throws InvalidInput for an error, and for a warning when
+/// fourier.unresolved is error.
+void report_findings(RunResult& result, const std::vector<ResolutionFinding>& findings, bool refuse_warnings) {
+  for (const auto& f : findings) {
+    if (f.check == "radial_table" && f.severity == FindingSeverity::error)
+      throw ResourceLimit(f.field + ": " + f.message);
+    if (f.severity == FindingSeverity::error || (refuse_warnings && f.severity == FindingSeverity::warning))
+      throw InvalidInput(f.field, f.message + (f.severity == FindingSeverity::warning
+                                                   ? " (fourier.unresolved: error refuses unresolved results)"
+                                                   : ""));
+    result.findings.push_back(f);
+  }
+}
+
+}  // namespace
+
+std::map<std::string, GridDensity> make_grids(const RunConfig& config) {
+  const std::string& unit = config.chain.length_unit;
+  std::map<std::string, GridDensity> grids;
+  if (config.cartesian) grids["cartesian"] = cartesian_from_spec(*config.cartesian, unit);
+  if (config.polar) {
+    const auto& p = *config.polar;
+    const double dr = p.r_max / static_cast<double>(p.r_count);
+    grids["polar"] = make_polar_grid(0.5 * dr, dr, p.r_count, p.phi_count, unit);
+  }
+  if (config.orientation) {
+    grids["orientation"] = make_orientation_grid(config.orientation->count);
+    if (const auto& range = config.orientation->range) {  // a window [lo, hi] of the circle
+      Axis& a = grids["orientation"].axes[0];
+      a.step = (range->second - range->first) / static_cast<double>(a.count);
+      a.start = range->first + 0.5 * a.step;
+    }
+  }
+  if (config.full) {
+    GridDensity plane = cartesian_from_spec(config.full->plane, unit);
+    GridDensity full;
+    full.kind = GridKind::cartesian_xytheta;
+    const double dt = 2 * std::numbers::pi / static_cast<double>(config.full->theta_count);
+    full.axes = {plane.axes[0], plane.axes[1],
+                 {"theta", "rad", -std::numbers::pi + 0.5 * dt, dt, config.full->theta_count}};
+    full.allocate();
+    grids["full"] = std::move(full);
+  }
+  return grids;
+}
+
+RunResult execute_run(const RunConfig& config) { return execute_run(config, ProgressCallback()); }
+
+RunResult execute_run(const RunConfig& config, const ProgressCallback& progress) {
+  validate_run_config(config);  // configurations built in code meet the file's rules too
+  // fourier.resolution is chosen first (at most 25 spectrum probes): the estimate needs it.
+  const auto resolution_start = Clock::now();
+  std::optional<Resolution> resolution;
+  if (config.fourier && config.fourier_spec.resolution_tolerance)
+    resolution = choose_resolution(config.chain, *config.fourier_spec.resolution_tolerance);
+  const double resolution_seconds = seconds_since(resolution_start);
+  // Refused before anything large is allocated (docs/resources.md).
+  check_resources(estimate_run(config, resolution ? &*resolution : nullptr), config);
+  RunResult result;
+  result.config = config;
+  const auto factors = factorize(config.chain);
+  const auto grids = make_grids(config);
+  const nlohmann::json chain_json = config.chain.describe();
+  // Methods without their own progress report as one unit each.
+  auto stage = [&](const char* task) { return std::make_unique<ProgressTracker>(progress, task, 1); };
+
+  if (config.fourier) {
+    const auto stage_progress = stage("fourier");
+    const auto start = Clock::now() - std::chrono::duration_cast<Clock::duration>(
+                                          std::chrono::duration<double>(resolution_seconds));
+    SE2SpectrumPlan plan = resolution ? SE2SpectrumPlan(resolution->band_limit, resolution->quadrature)
+                                      : SE2SpectrumPlan(config.fourier_spec.band_limit, config.fourier_spec.quadrature);
+    plan.set_threads(config.threads);
+    nlohmann::json parameters{{"band_limit", plan.band_limit()},
+                              {"p_grid", plan.quadrature().parameters},
+                              {"chain", chain_json}};
+    if (resolution) parameters["resolution"] = resolution->rationale;
+    auto& out = result.densities["fourier"];
+    // fourier.frame: tool computes every density from the error factors in the nominal tool
+    // frame (se2/tool_frame.hpp); queries use the same model.
+    const bool tool_frame = config.fourier_spec.frame == "tool";
+    const PoseModel model = tool_frame ? tool_frame_model(config.chain) : base_frame_model(config.chain);
+    const FourierAccuracySpec& accuracy = config.fourier_spec.accuracy;
+    // Can this resolution resolve the density on these grids? Decided before computing, so that
+    // fourier.unresolved: error refuses early (se2/diagnostics.hpp).
+    AssessmentOptions assessment;
+    assessment.p_grid_checks = !accuracy.accurate();
+    if (accuracy.tolerance) assessment.p_max = -1.0;  // error control reports its own estimate
+    else if (accuracy.p_max) assessment.p_max = *accuracy.p_max;
+    if (!tool_frame && !accuracy.accurate() && grids.count("cartesian"))
+      assessment.radial_table_radius = max_corner_radius(grids.at("cartesian"));
+    if (config.queries)  // the HDR grid and the query points use a radial table about the model
+      assessment.radial_table_radius = std::max(assessment.radial_table_radius, 1.5 * model.support_radius);
+    report_findings(result, assess_resolution(model, plan, grids, assessment), config.fourier_spec.unresolved_error);
+    if (tool_frame) model_densities(plan, model, grids, out);
+    if (!tool_frame && accuracy.accurate()) {
+      // fourier.tolerance / p_max: the accurate position path (se2/accuracy.hpp).
+      parameters["accuracy"] = accurate_position_densities(config.chain, plan.band_limit(), accuracy, grids, out);
+    } else if (!tool_frame && (grids.count("polar") || grids.count("cartesian"))) {
+      const Eigen::MatrixXcd row = plan.position_row(factors);
+      if (grids.count("polar")) out["polar"] = SE2PolarSynthesis(plan, grids.at("polar")).execute(row);
+      if (grids.count("cartesian")) {
+        const SE2PositionDensity density(plan, row, max_corner_radius(grids.at("cartesian")));
+        out["cartesian"] = density.on_grid(grids.at("cartesian"));
+        out["cartesian"].parameters["radial_interpolation"] = {
+            {"order", SE2RadialTable::kInterpolationOrder},
+            {"step_times_p_max", SE2RadialTable::kStepTimesPmax}};
+      }
+    }
+    if (!tool_frame && grids.count("orientation"))
+      out["orientation"] = orientation_marginal(plan.orientation_coefficients(factors), grids.at("orientation"));
+    if (!tool_frame && grids.count("full")) {
+      const auto spectrum = plan.full_spectrum(factors);
+      out["full"] = full_density(plan, spectrum, grids.at("full"));
+    }
+    if (accuracy.nonnegative && !accuracy.accurate())
+      for (const char* name : {"cartesian", "polar"})
+        if (out.count(name)) out[name] = clip_and_renormalise(out[name]);
+    if (const nlohmann::json estimate = fourier_error_estimate(result);
+        !estimate.is_null() && !estimate["reached"].get<bool>())
+      report_findings(result,
+                      {{"fourier.tolerance", "error_estimate", FindingSeverity::warning,
+                        "the error estimate " + std::to_string(estimate["l1"].get<double>()) +
+                            " does not reach the tolerance",
+                        estimate["l1"].get<double>(), estimate["tolerance"].get<double>()}},
+                      config.fourier_spec.unresolved_error);
+    std::map<std::string, bool> expect_unit_mass;  // grids the assessment found to hold the support
+    for (const auto& [name, density] : out) {
+      expect_unit_mass[name] = true;
+      for (const auto& f : result.findings)
+        if (f.field == "grids." + name && f.check == "grid_extent") expect_unit_mass[name] = false;
+    }
+    report_findings(result, assess_densities(out, expect_unit_mass, assessment), config.fourier_spec.unresolved_error);
+    if (!result.findings.empty()) {
+      parameters["warnings"] = nlohmann::json::array();
+      for (const auto& f : result.findings) parameters["warnings"].push_back(f.to_json());
+    }
+    for (auto& [name, density] : out) density.parameters.update(parameters);
+    result.seconds["fourier"] = seconds_since(start);
+    stage_progress->finish();
+    if (config.queries) {
+      const auto queries_start = Clock::now();
+      result.queries = answer_queries(plan, model, *config.queries);
+      for (const std::string& w : result.queries->warnings)
+        report_findings(result, {{"queries", "queries", FindingSeverity::warning, w, 0.0, 0.0}},
+                        config.fourier_spec.unresolved_error);
+      result.seconds["fourier_queries"] = seconds_since(queries_start);
+    }
+  }
+
+  auto run_sampler = [&](const std::string& method, auto&& fill) {
+    const auto start = Clock::now();
+    std::vector<std::string> names;
+    std::vector<GridDensity> targets;
+    for (const auto& [name, grid] : grids) {
+      names.push_back(name);
+      targets.push_back(grid);
+    }
+    fill(std::span<GridDensity>(targets));
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      targets[i].parameters["chain"] = chain_json;
+      result.densities[method][names[i]] = std::move(targets[i]);
+    }
+    result.seconds[method] = seconds_since(start);
+  };
+  if (config.exact) {
+    const auto stage_progress = stage("exact");
+    const auto start = Clock::now();
+    ExactOptions options;
+    options.threads = config.threads;
+    const SE2ExactDensity exact(config.chain, options);
+    for (const auto& [name, grid] : grids) {
+      if (name == "full" && !exact.has_full_density()) continue;
+      GridDensity d = exact.on_grid(grid);
+      d.parameters["chain"] = chain_json;
+      result.densities["exact"][name] = std::move(d);
+    }
+    result.seconds["exact"] = seconds_since(start);
+    stage_progress->finish();
+  }
+  if (config.brute_force) {
+    BruteForceOptions options = *config.brute_force;
+    options.progress = progress;
+    run_sampler("brute_force", [&](std::span<GridDensity> g) { brute_force(factors, g, options); });
+  }
+  if (config.monte_carlo) {
+    MonteCarloOptions options = *config.monte_carlo;
+    options.progress = progress;
+    run_sampler("monte_carlo", [&](std::span<GridDensity> g) { monte_carlo(config.chain, g, options); });
+  }
+  if (result.queries && config.monte_carlo) {
+    const auto stage_progress = stage("monte_carlo_queries");
+    const auto start = Clock::now();
+    result.query_monte_carlo = monte_carlo_queries(factors, *config.queries, *result.queries, *config.monte_carlo);
+    result.seconds["monte_carlo_queries"] = seconds_since(start);
+    stage_progress->finish();
+  }
+  for (const GaussianOrder order : {GaussianOrder::first, GaussianOrder::second}) {
+    if (!(order == GaussianOrder::first ? config.gaussian_first_order : config.gaussian_second_order)) continue;
+    const std::string method = std::string("gaussian_") + to_string(order);
+    const auto stage_progress = stage(method.c_str());
+    const auto start = Clock::now();
+    const SE2Gaussian gaussian = propagate_gaussian(factors, order);
+    for (const auto& [name, grid] : grids) {
+      GridDensity d = gaussian_density(gaussian, grid, config.threads);
+      d.method = method;
+      d.parameters["order"] = to_string(order);
+      d.parameters["chain"] = chain_json;
+      result.densities[method][name] = std::move(d);
+    }
+    result.seconds[method] = seconds_since(start);
+    stage_progress->finish();
+  }
+  return result;
+}
+
+nlohmann::json compare_methods(const RunResult& result) {
+  nlohmann::json report = nlohmann::json::object();
+  std::map<std::string, std::map<std::string, const GridDensity*>> by_grid;
+  for (const auto& [method, grids] : result.densities)
+    for (const auto& [grid, density] : grids) by_grid[grid][method] = &density;
+  for (const auto& [grid, methods] : by_grid) {
+    nlohmann::json entry;
+    for (const auto& [method, density] : methods)
+      entry["methods"][method] = {{"total_mass", total_mass(*density)},
+                                  {"most_negative", most_negative(*density)}};
+    for (auto a = methods.begin(); a != methods.end(); ++a)
+      for (auto b = std::next(a); b != methods.end(); ++b)
+        entry["distances"].push_back({{"a", a->first},
+                                      {"b", b->first},
+                                      {"l1", l1_distance(*a->second, *b->second)},
+                                      {"linf", linf_distance(*a->second, *b->second)}});
+    report[grid] = entry;
+  }
+  return report;
+}
+
+std::string format_summary(const RunResult& result) {
+  const nlohmann::json cmp = compare_methods(result);
+  std::ostringstream out;
+  out << std::setprecision(4);
+  out << "run '" << result.config.name << "': " << result.config.chain.links.size() << " links\n";
+  for (const auto& [method, seconds] : result.seconds)
+    out << "  " << std::left << std::setw(22) << method << " time " << std::fixed << std::setprecision(1)
+        << seconds * 1e3 << " ms\n" << std::defaultfloat << std::setprecision(4);
+  if (const nlohmann::json estimate = fourier_error_estimate(result); !estimate.is_null())
+    out << "  fourier L1 error estimate (plane) " << estimate["l1"].get<double>() << " for tolerance "
+        << estimate["tolerance"].get<double>() << (estimate["reached"].get<bool>() ? "" : " (NOT reached)") << "\n";
+  for (const auto& f : result.findings)
+    out << "  " << to_string(f.severity) << ": " << f.to_string() << "\n";
+  for (const auto& [grid, entry] : cmp.items()) {
+    out << "  grid " << grid << ":\n";
+    for (const auto& [method, stats] : entry["methods"].items())
+      out << "    " << std::left << std::setw(22) << method << " mass " << stats["total_mass"].get<double>()
+          << "  most negative " << stats["most_negative"].get<double>() << "\n";
+    if (entry.contains("distances"))
+      for (const auto& d : entry["distances"])
+        out << "    L1(" << d["a"].get<std::string>() << ", " << d["b"].get<std::string>()
+            << ") = " << d["l1"].get<double>() << "\n";
+  }
+  if (result.queries)
+    out << format_queries(*result.config.queries, *result.queries,
+                          result.query_monte_carlo ? &*result.query_monte_carlo : nullptr,
+                          {result.config.chain.length_unit, result.config.angle_unit});
+  return out.str();
+}
+
+void write_run_outputs(const RunResult& result, const std::filesystem::path& directory) {
+  const RunConfig& config = result.config;
+  std::error_code ec;
+  std::filesystem::create_directories(directory, ec);
+  if (ec) throw OutputError(directory.string() + ": cannot create the directory: " + ec.message());
+  const std::string stem = config.name;
+  if (config.outputs.npy)
+    for (const auto& [method, grids] : result.densities)
+      for (const auto& [grid, density] : grids)
+        write_density(directory / (stem + "-" + method + "-" + grid), density,
+                      {{"run", config.name}, {"grid_name", grid}});
+  if (config.outputs.png) {
+    DensityFigure figure;
+    figure.title = config.name + ": end-effector position density";
+    figure.length_unit = config.chain.length_unit;
+    figure.colorbar_label = "p(x, y) [1/" + config.chain.length_unit + "^2]";
+    const SE2 base = config.chain.base;
+    figure.circles.push_back({base.x(), base.y(), config.chain.reach(), "workspace r = " + std::to_string(config.chain.reach()).substr(0, 5)});
+    for (const std::string method :
+         {"exact", "fourier", "brute_force", "monte_carlo", "gaussian_first_order", "gaussian_second_order"}) {
+      auto it = result.densities.find(method);
+      if (it == result.densities.end()) continue;
+      auto grid = it->second.find(config.cartesian ? "cartesian" : "polar");
+      if (grid != it->second.end()) figure.panels.push_back({&grid->second, method_title(method)});
+    }
+    if (result.queries)  // the highest-density regions' contours and the nominal arm
+      for (const auto& h : result.queries->hdr) {
+        std::ostringstream label;
+        label << h.probability * 100 << " %";
+        figure.contours.push_back({h.level, label.str()});
+      }
+    figure.polylines.push_back({nominal_arm(config.chain), true, "nominal arm"});
+    if (!figure.panels.empty()) write_density_figure(directory / (stem + "-position.png"), figure);
+    std::vector<OrientationCurve> curves;
+    for (const auto& [method, grids] : result.densities)
+      if (auto g = grids.find("orientation"); g != grids.end()) curves.push_back({&g->second, method_title(method)});
+    if (!curves.empty())
+      write_orientation_figure(directory / (stem + "-orientation.png"), config.name + ": orientation density", curves);
+  }
+  if (config.outputs.report) {
+    nlohmann::json report{{"run", config.name},
+                          {"chain", config.chain.describe()},
+                          {"seconds", result.seconds},
+                          {"comparison", compare_methods(result)}};
+    if (const nlohmann::json estimate = fourier_error_estimate(result); !estimate.is_null())
+      report["fourier_error_estimate"] = estimate;
+    report["warnings"] = nlohmann::json::array();
+    for (const auto& f : result.findings) report["warnings"].push_back(f.to_json());
+    if (result.queries)
+      report["queries"] = queries_to_json(*config.queries, *result.queries,
+                                          result.query_monte_carlo ? &*result.query_monte_carlo : nullptr,
+                                          {config.chain.length_unit, config.angle_unit});
+    write_file_atomically(directory / (stem + "-report.json"), report.dump(2) + "\n");
+  }
+}
+
+RunConfig paper_run_config(double sigma2) {
+  RunConfig config;
+  std::ostringstream name;
+  name << "paper-sigma2-" << sigma2;
+  config.name = name.str();
+  config.source = "built-in paper configuration";
+  config.chain = paper_chain(sigma2, 3);
+  config.fourier_spec.band_limit = 10;
+  config.fourier_spec.quadrature = RadialQuadrature::paper_uniform(0.2, 300);
+  config.brute_force = BruteForceOptions{};
+  config.brute_force->samples_per_factor = 60;
+  MonteCarloOptions mc;
+  mc.samples = 10'000'000;
+  mc.seed = 1;
+  config.monte_carlo = mc;
+  config.cartesian = CartesianGridSpec{-3.2, 3.2, -3.2, 3.2, 160, 160};
+  config.polar = PolarGridSpec{3.2, 200, 360};
+  config.orientation = OrientationGridSpec{180, std::nullopt};
+  return config;
+}
+
+}  // namespace kinerr

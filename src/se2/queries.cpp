@@ -1,0 +1,940 @@
+#include "kinerr/se2/queries.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iomanip>
+#include <mutex>
+#include <numbers>
+#include <sstream>
+#include <thread>
+
+#include "kinerr/core/bessel.hpp"
+#include "kinerr/core/errors.hpp"
+#include "kinerr/core/random.hpp"
+#include "kinerr/se2/link_error.hpp"
+#include "kinerr/se2/synthesis.hpp"
+#include "kinerr/se2/tool_frame.hpp"
+
+namespace kinerr {
+
+namespace {
+
+using cd = std::complex<double>;
+using Clock = std::chrono::steady_clock;
+constexpr double pi = std::numbers::pi;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+int worker_count() { return std::max(1, static_cast<int>(std::thread::hardware_concurrency())); }
+
+/// Runs task(i) for i in [0, count) on up to worker_count() threads; each i on one thread.
+template <class Task>
+void parallel_indices(std::size_t count, const Task& task) {
+  const std::size_t threads =
+      std::min<std::size_t>(count, static_cast<std::size_t>(worker_count()));
+  if (threads <= 1) {
+    for (std::size_t i = 0; i < count; ++i) task(i);
+    return;
+  }
+  std::mutex mutex;
+  std::exception_ptr error;
+  std::size_t next = 0;
+  std::vector<std::thread> pool;
+  for (std::size_t t = 0; t < threads; ++t)
+    pool.emplace_back([&] {
+      for (;;) {
+        std::size_t i;
+        {
+          std::lock_guard<std::mutex> lock(mutex);
+          if (next >= count || error) return;
+          i = next++;
+        }
+        try {
+          task(i);
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(mutex);
+          if (!error) error = std::current_exception();
+        }
+      }
+    });
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+}
+
+/// J_1(x)/x, J_2(x)/x, J_3(x)/x with their limits at x = 0.
+struct BesselRatios {
+  double j1, j2, j3, j0;
+};
+BesselRatios bessel_ratios(double x) {
+  if (x == 0.0) return {0.5, 0.0, 0.0, 1.0};
+  double j[4];
+  bessel_j_orders(3, x, std::span<double>(j, 4));
+  return {j[1] / x, j[2] / x, j[3] / x, j[0]};
+}
+
+/// The factor list with a fixed translation T(-t) in front: its product's position is x - t.
+std::vector<SE2FactorPtr> shifted(const std::vector<SE2FactorPtr>& factors,
+                                  const Eigen::Vector2d& t) {
+  std::vector<SE2FactorPtr> out;
+  if (t.norm() > 0.0) out.push_back(make_fixed_transform(SE2::translation(-t.x(), -t.y())));
+  out.insert(out.end(), factors.begin(), factors.end());
+  return out;
+}
+
+/// Row `start` (index m = start) of the product F_K^omega ... F_1^omega at every node: twisted
+/// transforms for twistable factors, e^{i omega theta} for deterministic ones.
+Eigen::MatrixXcd propagate(const SE2SpectrumPlan& plan, const std::vector<SE2FactorPtr>& factors,
+                           int start, double omega) {
+  const int band = plan.band_limit();
+  Eigen::MatrixXcd rows =
+      Eigen::MatrixXcd::Zero(static_cast<Eigen::Index>(plan.node_count()), plan.dimension());
+  rows.col(start + band).setOnes();
+  for (auto it = factors.rbegin(); it != factors.rend(); ++it) {
+    const SE2Factor& f = **it;
+    if (omega == 0.0) {
+      f.apply_right(plan, rows);
+    } else if (const auto* t = dynamic_cast<const TwistableFactor*>(&f)) {
+      t->apply_right_twisted(plan, 0, rows, omega);
+    } else if (f.deterministic()) {
+      f.apply_right(plan, rows);
+      rows *= std::polar(1.0, omega * f.nominal().theta());
+    } else {
+      throw InvalidInput("queries",
+                         "a twisted transform needs twistable factors (use fourier.frame: tool)");
+    }
+  }
+  return rows;
+}
+
+/// sum_k mu_k column(k) eps J_1(p_k eps)/p_k.
+cd disc_sum(const SE2SpectrumPlan& plan, const Eigen::VectorXcd& column, double eps) {
+  const auto& q = plan.quadrature();
+  cd sum = 0.0;
+  for (std::size_t k = 0; k < q.size(); ++k)
+    sum += q.weights[k] * column(static_cast<Eigen::Index>(k)) *
+           (eps * eps * bessel_ratios(q.nodes[k] * eps).j1);
+  return sum;
+}
+
+double disc_from_row(const SE2SpectrumPlan& plan, const Eigen::MatrixXcd& row, double eps) {
+  return disc_sum(plan, row.col(plan.band_limit()), eps).real();
+}
+
+/// The radius about the row's origin holding probability q: the first crossing of q on a scan of
+/// [0, r_max] in 1000 steps, refined by bisection (the scan keeps the search away from radii the
+/// p-grid no longer represents, where the computed probability need not be monotone); r_max if
+/// the probability never reaches q.
+double radius_for(const SE2SpectrumPlan& plan, const Eigen::MatrixXcd& row, double q,
+                  double r_max) {
+  constexpr int kScan = 1000;
+  double lo = 0.0, hi = r_max;
+  bool found = false;
+  for (int k = 1; k <= kScan && !found; ++k) {
+    const double r = r_max * k / kScan;
+    if (disc_from_row(plan, row, r) >= q) {
+      hi = r;
+      found = true;
+    } else {
+      lo = r;
+    }
+  }
+  if (!found) return r_max;
+  for (int i = 0; i < 200 && hi - lo > 1e-15 * r_max; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (disc_from_row(plan, row, mid) < q ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+/// A bound on the real angle |theta| of a tool-frame product: the sum of the factors' bounds, or,
+/// if smaller, |mean| + 8 standard deviations of the sum (mean and variance from its twisted
+/// orientation coefficient at a small frequency h: phi(h) = e^{i h mean - h^2 var / 2 + ...});
+/// a sum of many errors lies within 8 of its standard deviations but for ~1e-15 of its mass,
+/// far inside the sum of the individual bounds. Heavy tails (wrapped Cauchy) give a large
+/// variance estimate, so the strict bound is used for them.
+double angle_bound(const PoseModel& model) {
+  double strict = 0.0;
+  for (const auto& f : model.factors)
+    if (const auto* t = dynamic_cast<const TwistableFactor*>(f.get())) strict += t->max_abs_angle();
+  if (!(strict > 0.0)) return strict;
+  const double h = 1e-3 / strict;
+  cd phi(1.0, 0.0);
+  for (const auto& f : model.factors)
+    if (const auto* t = dynamic_cast<const TwistableFactor*>(f.get()))
+      phi *= t->twisted_orientation(h);
+  const double variance = -2.0 * std::log(std::abs(phi)) / (h * h);
+  const double mean = std::arg(phi) / h;
+  if (!(variance >= 0.0) || !std::isfinite(variance)) return strict;
+  return std::min(strict, std::abs(mean) + 8.0 * std::sqrt(variance));
+}
+
+/// pi / (largest gap between p-nodes): beyond this radius the p-grid aliases the density.
+double representable_radius(const RadialQuadrature& q) {
+  double gap = q.nodes.empty() ? 1.0 : q.nodes.front();
+  for (std::size_t k = 1; k < q.nodes.size(); ++k) gap = std::max(gap, q.nodes[k] - q.nodes[k - 1]);
+  return pi / std::max(gap, 1e-300);
+}
+
+double max_translation(const SE2& g) { return g.r(); }
+
+double frame_support(const FrameErrorSamples& f) {
+  double m = 0.0;
+  for (const SE2& g : f.samples) m = std::max(m, g.r());
+  return m + 9.0 * std::numbers::sqrt2 * f.position_smoothing;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+
+PoseModel base_frame_model(const SE2Chain& chain) {
+  PoseModel m;
+  m.factors = factorize(chain);
+  double r = max_translation(chain.base) + max_translation(chain.tool);
+  for (const auto& link : chain.links) {
+    double length = link.length;
+    if (link.length_error) {
+      const auto [lo, hi] = link.length_error->support();
+      length = std::max(std::abs(link.length + lo), std::abs(link.length + hi));
+    }
+    r += length + (link.end_frame_error ? frame_support(*link.end_frame_error) : 0.0);
+  }
+  m.support_radius = r;
+  return m;
+}
+
+PoseModel tool_frame_model(const SE2Chain& chain) {
+  ToolFrameFactors t = factorize_tool_frame(chain);
+  PoseModel m;
+  m.frame = t.nominal;
+  m.factors = std::move(t.factors);
+  m.tool_frame = true;
+  for (const auto& f : m.factors)
+    m.support_radius += dynamic_cast<const TwistableFactor&>(*f).max_radius();
+  return m;
+}
+
+void QuerySpec::validate() const {
+  auto positive = [](const std::vector<double>& v, const char* field) {
+    for (double x : v)
+      if (!std::isfinite(x) || !(x > 0.0))
+        throw InvalidInput(field, "must be finite and > 0, got " + std::to_string(x));
+  };
+  auto probability = [](const std::vector<double>& v, const char* field) {
+    for (double x : v)
+      if (!(x > 0.0 && x < 1.0))
+        throw InvalidInput(field, "probabilities must lie in (0, 1), got " + std::to_string(x));
+  };
+  positive(eps, "queries.eps");
+  positive(delta, "queries.delta");
+  probability(radius_probabilities, "queries.radii");
+  probability(hdr_probabilities, "queries.hdr");
+  if (hdr_grid_count < 8 || hdr_grid_count > 4000)
+    throw InvalidInput("queries.hdr_grid", "must lie in [8, 4000]");
+  if (!std::isfinite(target.x()) || !std::isfinite(target.y()) || !std::isfinite(target.theta()))
+    throw InvalidInput("queries.target", "must be finite");
+}
+
+std::vector<double> disc_probabilities(const SE2SpectrumPlan& plan, const PoseModel& model,
+                                       const Eigen::Vector2d& target, std::span<const double> eps) {
+  const Eigen::Vector2d t = model.frame.inverse().act(target);
+  const Eigen::MatrixXcd row = plan.position_row(shifted(model.factors, t));
+  std::vector<double> out;
+  for (double e : eps) out.push_back(disc_from_row(plan, row, e));
+  return out;
+}
+
+QueryAnswers answer_queries(const SE2SpectrumPlan& plan, const PoseModel& model,
+                            const QuerySpec& spec) {
+  spec.validate();
+  const auto start = Clock::now();
+  QueryAnswers a;
+  a.frame = model.frame;
+  const SE2 inverse = model.frame.inverse();
+  const Eigen::Vector2d t = inverse.act(spec.target.translation());
+  a.target_local = t;
+  const int band = plan.band_limit();
+  const auto& quad = plan.quadrature();
+  const std::vector<SE2FactorPtr> around_target = shifted(model.factors, t);
+  const Eigen::MatrixXcd row = plan.position_row(around_target);
+  const double reach = t.norm() + model.support_radius;
+
+  for (double e : spec.eps) a.disc.push_back({e, disc_from_row(plan, row, e)});
+  for (double q : spec.radius_probabilities)
+    a.radii.push_back({q, radius_for(plan, row, q, reach)});
+
+  // The disc integrals oscillate in p at up to eps + |x - x0|: warn when that exceeds what the
+  // p-grid integrates (~ 0.6 pi / largest node gap, i.e. ~1.2 order / panel width), with |x|
+  // out to the radius holding 0.9999 of the probability about the frame's origin.
+  const double resolved = 0.6 * representable_radius(quad);
+  const double eps_max =
+      spec.eps.empty() ? 0.0 : *std::max_element(spec.eps.begin(), spec.eps.end());
+  const double extent =
+      radius_for(plan, plan.position_row(model.factors), 1.0 - 1e-4, model.support_radius);
+  if (t.norm() + extent + eps_max > resolved)
+    a.warnings.push_back("the p-grid integrates distances up to ~" + std::to_string(resolved) +
+                         " but the queries reach " + std::to_string(t.norm() + extent + eps_max) +
+                         ": use more p panels (width <= order / distance)");
+  // Moments: the exact integrals of the density, from its transform near p = 0 (about the
+  // frame's origin, then made central): E[z] = lim 2i rhohat_01(p)/p, E|z|^2 =
+  // lim 4 (1 - rhohat_00(p))/p^2, E[z^2] = lim -8 rhohat_02(p)/p^2, each Richardson-extrapolated
+  // from p and p/2 with p R = 0.02 (R the support radius: neglected terms ~ (pR)^4 ~ 1e-7
+  // relative). Integrating the band-limited density instead converges only slowly in R.
+  MomentAnswer& mo = a.moments;
+  mo.radius = model.support_radius;
+  mo.mass = 1.0;
+  {
+    RadialQuadrature small;
+    const double p = 0.02 / std::max(model.support_radius, 1e-300);
+    small.nodes = {p, 0.5 * p};
+    small.weights = {1.0, 1.0};
+    small.rule = "moments";
+    // Orders 0..2 of the row are read below: the tiny plan needs M >= 2 whatever the run's band.
+    const SE2SpectrumPlan tiny(std::clamp(band, 2, 8), small);
+    const Eigen::MatrixXcd r = tiny.position_row(model.factors);
+    const int c = tiny.band_limit();
+    auto extrapolate = [](cd at_p, cd at_half) { return (4.0 * at_half - at_p) / 3.0; };
+    const cd z1 =
+        extrapolate(2.0 * cd(0, 1) * r(0, c + 1) / p, 2.0 * cd(0, 1) * r(1, c + 1) / (0.5 * p));
+    const double s2 = extrapolate(4.0 * (1.0 - r(0, c).real()) / (p * p),
+                                  4.0 * (1.0 - r(1, c).real()) / (0.25 * p * p))
+                          .real();
+    const cd z2 = extrapolate(-8.0 * r(0, c + 2) / (p * p), -8.0 * r(1, c + 2) / (0.25 * p * p));
+    const double a_sum = s2 - std::norm(z1);  // C_xx + C_yy
+    const cd b_diff = z2 - z1 * z1;           // C_xx - C_yy + 2 i C_xy
+    Eigen::Matrix2d cov;
+    cov << 0.5 * (a_sum + b_diff.real()), 0.5 * b_diff.imag(), 0.5 * b_diff.imag(),
+        0.5 * (a_sum - b_diff.real());
+    const Eigen::Matrix2d rot = SE2::rotation(model.frame.theta()).matrix().topLeftCorner<2, 2>();
+    mo.mean = model.frame.act(Eigen::Vector2d(z1.real(), z1.imag()));
+    mo.covariance = rot * cov * rot.transpose();
+    cd c1(1.0, 0.0);
+    for (const auto& f : model.factors) c1 *= f->orientation_coefficient(1);
+    mo.orientation = c1 * std::polar(1.0, model.frame.theta() - spec.target.theta());
+  }
+
+  // Joint queries: the window's Fourier series on a period P that no alias of the window can
+  // reach from the orientation's support.
+  if (!spec.delta.empty() && !spec.eps.empty()) {
+    const double delta_max = *std::max_element(spec.delta.begin(), spec.delta.end());
+    const double theta0 = wrap_angle(spec.target.theta() - model.frame.theta());
+    double period = 2.0 * pi;
+    if (model.tool_frame) {
+      const double bound = angle_bound(model);
+      const double needed = (bound + std::abs(theta0) + delta_max) * (1.0 + 1e-9) + 1e-15;
+      period = std::min(2.0 * pi, needed);
+    }
+    const bool integer = period == 2.0 * pi;
+    const double step = 2.0 * pi / period;
+    const int max_j = model.tool_frame ? spec.max_frequencies : band;
+    const std::size_t pairs = spec.eps.size() * spec.delta.size();
+    std::vector<double> sums(pairs, 0.0), last(pairs, 0.0);
+    std::vector<int> quiet(pairs, 0);
+    // Psi_e(omega_j) for every eps from one propagation per frequency.
+    auto psi = [&](int j) {
+      const double omega = j * step;
+      Eigen::MatrixXcd r = model.tool_frame || j == 0 ? propagate(plan, around_target, 0, omega)
+                                                      : propagate(plan, around_target, j, 0.0);
+      const Eigen::VectorXcd column = r.col(model.tool_frame || j == 0 ? band : band + j);
+      std::vector<cd> values;
+      for (double e : spec.eps) values.push_back(disc_sum(plan, column, e));
+      return values;
+    };
+    auto add_term = [&](int j, const std::vector<cd>& values) {
+      const double omega = j * step;
+      for (std::size_t ie = 0; ie < spec.eps.size(); ++ie)
+        for (std::size_t id = 0; id < spec.delta.size(); ++id) {
+          const double d = spec.delta[id];
+          const std::size_t i = ie * spec.delta.size() + id;
+          double term;
+          if (j == 0) {
+            term = (2.0 * d / period) * values[ie].real();
+          } else {
+            const cd coefficient =
+                std::polar(2.0 * std::sin(omega * d) / (omega * period), -omega * theta0);
+            term = 2.0 * (coefficient * values[ie]).real();
+          }
+          sums[i] += term;
+          // Largest |term| of the current run of terms below the tolerance.
+          last[i] = std::abs(term) < spec.joint_tolerance
+                        ? std::max(quiet[i] ? last[i] : 0.0, std::abs(term))
+                        : std::abs(term);
+
+          quiet[i] = std::abs(term) < spec.joint_tolerance ? quiet[i] + 1 : 0;
+        }
+    };
+    // Frequency 0 alone first: it fills the plan's and factors' caches before threads share them.
+    add_term(0, psi(0));
+    int used = 1;
+    const int batch = 2 * worker_count();
+    while (used <= max_j) {
+      bool done = used >= 8;
+      for (int qn : quiet) done = done && qn >= 8;
+      if (done) break;
+      const int count = std::min(batch, max_j - used + 1);
+      std::vector<std::vector<cd>> values(static_cast<std::size_t>(count));
+      parallel_indices(static_cast<std::size_t>(count),
+                       [&](std::size_t i) { values[i] = psi(used + static_cast<int>(i)); });
+      for (int i = 0; i < count; ++i) add_term(used + i, values[static_cast<std::size_t>(i)]);
+      used += count;
+    }
+    for (std::size_t ie = 0; ie < spec.eps.size(); ++ie)
+      for (std::size_t id = 0; id < spec.delta.size(); ++id) {
+        const std::size_t i = ie * spec.delta.size() + id;
+        a.joint.push_back(
+            {spec.eps[ie], spec.delta[id], sums[i], period, used, 0.5 * used * last[i]});
+      }
+    (void)integer;
+  }
+
+  // Highest-density regions on a grid about the mean (local frame).
+  if (!spec.hdr_probabilities.empty()) {
+    const Eigen::Vector2d centre = inverse.act(a.moments.mean);
+    const auto about_mean = shifted(model.factors, centre);
+    const Eigen::MatrixXcd mrow = plan.position_row(about_mean);
+    const double limit = centre.norm() + model.support_radius;
+    // The grid holds the largest region asked for with room to spare: the disc about the mean
+    // holding 1 - (1 - q_max)/10 of the probability (a highest-density region of probability q
+    // lies inside the disc of any larger probability only approximately; 10x the outside mass
+    // leaves the margin), widened by 10 %.
+    const double q_max =
+        *std::max_element(spec.hdr_probabilities.begin(), spec.hdr_probabilities.end());
+    const double half =
+        std::min(limit, 1.1 * radius_for(plan, mrow, 1.0 - 0.1 * (1.0 - q_max), limit));
+    const std::size_t n = spec.hdr_grid_count;
+    a.hdr_origin = centre;
+    a.hdr_grid = make_cartesian_grid(-half, half, n, "");
+    a.hdr_grid.allocate();
+    // The density comes from the unshifted row: a shifted row is exact in its column 0 (all the
+    // disc queries use), but its other columns would need a band limit ~ p_max |shift| more.
+    const SE2PositionDensity unshifted(plan, plan.position_row(model.factors),
+                                       centre.norm() + half * std::numbers::sqrt2 * 1.01);
+    const auto density = [&](double x, double y) {
+      return unshifted(centre.x() + x, centre.y() + y);
+    };
+    const double h = a.hdr_grid.axes[0].step;
+    const double g = 0.5 / std::sqrt(3.0);  // 2-point Gauss offsets +-h/(2 sqrt 3)
+    parallel_indices(n, [&](std::size_t i) {
+      for (std::size_t j = 0; j < n; ++j) {
+        const double x = a.hdr_grid.axes[0].value(i), y = a.hdr_grid.axes[1].value(j);
+        double sum = 0.0;
+        for (double u : {-g, g})
+          for (double v : {-g, g}) sum += density(x + u * h, y + v * h);
+        a.hdr_grid.values[i * n + j] = 0.25 * sum;
+      }
+    });
+    a.hdr_grid.method = "fourier";
+    a.hdr_grid.sampling = "cell averages (2 x 2 Gauss)";
+    std::vector<std::size_t> order(n * n);
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+      return a.hdr_grid.values[x] > a.hdr_grid.values[y];
+    });
+    const double area = h * h;
+    for (double q : spec.hdr_probabilities) {
+      HdrAnswer ans;
+      ans.probability = q;
+      double mass = 0.0;
+      std::size_t c = 0;
+      while (c < order.size() && mass < q) mass += a.hdr_grid.values[order[c++]] * area;
+      ans.cells = c;
+      ans.mass = mass;
+      ans.level = c > 0 ? a.hdr_grid.values[order[c - 1]] : 0.0;
+      ans.area = static_cast<double>(c) * area;
+      a.hdr.push_back(ans);
+    }
+  }
+  a.seconds = seconds_since(start);
+  return a;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Densities of a model on world grids
+
+void model_densities(const SE2SpectrumPlan& plan, const PoseModel& model,
+                     const std::map<std::string, GridDensity>& grids,
+                     std::map<std::string, GridDensity>& out, int max_terms) {
+  const SE2 inverse = model.frame.inverse();
+  const bool positions = grids.count("cartesian") || grids.count("polar");
+  if (positions) {
+    double r_max = 1e-12;
+    std::vector<std::pair<std::string, std::vector<Eigen::Vector2d>>> points;
+    for (const char* name : {"cartesian", "polar"}) {
+      auto it = grids.find(name);
+      if (it == grids.end()) continue;
+      const GridDensity& g = it->second;
+      std::vector<Eigen::Vector2d> local;
+      for (std::size_t i = 0; i < g.axes[0].count; ++i)
+        for (std::size_t j = 0; j < g.axes[1].count; ++j) {
+          const double a = g.axes[0].value(i), b = g.axes[1].value(j);
+          const Eigen::Vector2d world = g.kind == GridKind::polar_rphi
+                                            ? Eigen::Vector2d(a * std::cos(b), a * std::sin(b))
+                                            : Eigen::Vector2d(a, b);
+          local.push_back(inverse.act(world));
+          r_max = std::max(r_max, local.back().norm());
+        }
+      points.emplace_back(name, std::move(local));
+    }
+    const SE2PositionDensity density(plan, plan.position_row(model.factors), r_max * (1.0 + 1e-9));
+    for (const auto& point_set : points) {
+      // Not a structured binding: clang 14 (the fuzz build) cannot capture one in a lambda.
+      const auto& name = point_set.first;
+      const auto& local_points = point_set.second;
+      GridDensity d = grids.at(name);
+      d.allocate();
+      parallel_indices(local_points.size(),
+                       [&](std::size_t i) { d.values[i] = density(local_points[i].x(), local_points[i].y()); });
+      d.method = "fourier";
+      d.sampling = "point values";
+      d.parameters["frame"] = model.tool_frame ? "tool" : "base";
+      out[name] = std::move(d);
+    }
+  }
+  if (auto it = grids.find("orientation"); it != grids.end()) {
+    GridDensity d = it->second;
+    d.allocate();
+    // p(theta) = (1/P) sum_j phi(omega_j) e^{-i omega_j (theta - theta_frame)}, omega_j = 2 pi j /
+    // P, phi = prod of the factors' (twisted) orientation coefficients; P = 2 pi (integer
+    // frequencies) unless the real angle's support [-T, T] is narrower: then P = 2.1 T.
+    double bound = 0.0;
+    bool twistable = true;
+    for (const auto& f : model.factors) {
+      if (const auto* t = dynamic_cast<const TwistableFactor*>(f.get()))
+        bound += t->max_abs_angle();
+      else
+        twistable = twistable && f->deterministic() && f->nominal().theta() == 0.0;
+    }
+    const double period =
+        model.tool_frame && twistable ? std::min(2.0 * pi, 2.1 * bound + 1e-15) : 2.0 * pi;
+    const double step = 2.0 * pi / period;
+    auto phi = [&](int j) {
+      cd c(1.0, 0.0);
+      for (const auto& f : model.factors) {
+        const auto* t = dynamic_cast<const TwistableFactor*>(f.get());
+        c *= period == 2.0 * pi || !t ? f->orientation_coefficient(j)
+                                      : t->twisted_orientation(j * step);
+      }
+      return c;
+    };
+    std::vector<double> sum(d.values.size(), 0.0);
+    std::vector<double> local(d.values.size());
+    for (std::size_t l = 0; l < local.size(); ++l)
+      local[l] = wrap_angle(d.axes[0].value(l) - model.frame.theta());
+    int quiet = 0;
+    for (int j = 0; j <= max_terms && quiet < 8; ++j) {
+      const cd c = phi(j);
+      quiet = std::abs(c) < 1e-8 ? quiet + 1 : 0;
+      for (std::size_t l = 0; l < local.size(); ++l) {
+        if (std::abs(local[l]) > 0.5 * period) continue;  // outside the support
+        const double term = (c * std::polar(1.0, -j * step * local[l])).real() / period;
+        sum[l] += j == 0 ? term : 2.0 * term;
+      }
+    }
+    d.values = sum;
+    d.method = "fourier";
+    d.sampling = "point values";
+    d.parameters["frame"] = model.tool_frame ? "tool" : "base";
+    d.parameters["orientation_period_rad"] = period;
+    out["orientation"] = std::move(d);
+  }
+  if (grids.count("full")) {
+    if (model.tool_frame)
+      throw InvalidInput("grids.full", "is not available with fourier.frame: tool");
+    out["full"] = full_density(plan, plan.full_spectrum(model.factors), grids.at("full"));
+  }
+}
+
+std::vector<std::pair<double, double>> nominal_arm(const SE2Chain& chain) {
+  std::vector<std::pair<double, double>> points;
+  SE2 g = chain.base;
+  points.emplace_back(g.x(), g.y());
+  for (const auto& link : chain.links) {
+    g = g * SE2::rotation(link.nominal_angle) * SE2::translation(link.length, 0.0);
+    points.emplace_back(g.x(), g.y());
+  }
+  const SE2 tool = g * chain.tool;
+  if (chain.tool.x() != 0.0 || chain.tool.y() != 0.0) points.emplace_back(tool.x(), tool.y());
+  return points;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Monte Carlo
+
+namespace {
+
+/// Sums of one block of draws.
+struct BlockSums {
+  std::uint64_t draws = 0;
+  std::vector<std::uint64_t> disc, joint, radii;
+  std::uint64_t in_disc = 0;
+  double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;  // z = x - x0 (world), within R
+  double s_one_minus_cos = 0, s_sin = 0;
+};
+
+}  // namespace
+
+QueryMonteCarlo monte_carlo_queries(std::span<const SE2FactorPtr> factors, const QuerySpec& spec,
+                                    const QueryAnswers& answers, const MonteCarloOptions& options) {
+  if (options.samples == 0) throw InvalidInput("monte_carlo.samples", "must be at least 1");
+  const auto start = Clock::now();
+  const std::uint64_t block = kMonteCarloBlockSize;
+  const std::uint64_t blocks = (options.samples + block - 1) / block;
+  const Eigen::Vector2d x0 = spec.target.translation();
+  const double theta0 = spec.target.theta();
+  const SE2 inverse = answers.frame.inverse();
+  const std::size_t n = answers.hdr_grid.axes.size() == 2 ? answers.hdr_grid.axes[0].count : 0;
+  const double hdr_lo =
+      n ? answers.hdr_grid.axes[0].start - 0.5 * answers.hdr_grid.axes[0].step : 0.0;
+  const double hdr_step = n ? answers.hdr_grid.axes[0].step : 1.0;
+
+  std::vector<BlockSums> sums(blocks);
+  std::vector<char> fixed_factor(factors.size());
+  std::vector<SE2> fixed_pose(factors.size());
+  std::vector<double> fixed_cos(factors.size()), fixed_sin(factors.size());
+  for (std::size_t k = 0; k < factors.size(); ++k) {
+    fixed_factor[k] = factors[k]->deterministic();
+    fixed_pose[k] = factors[k]->nominal();
+    fixed_cos[k] = std::cos(fixed_pose[k].theta());
+    fixed_sin[k] = std::sin(fixed_pose[k].theta());
+  }
+  std::mutex hist_mutex;
+  std::vector<std::uint64_t> histogram(n * n, 0);
+  std::vector<double> eps2;
+  for (double e : spec.eps) eps2.push_back(e * e);
+  std::vector<double> radii2;
+  for (const auto& r : answers.radii) radii2.push_back(r.radius * r.radius);
+
+  const std::size_t threads = std::min<std::size_t>(
+      blocks, static_cast<std::size_t>(options.threads > 0 ? options.threads : worker_count()));
+  std::atomic<std::uint64_t> next{0};
+  auto worker = [&] {
+    std::vector<std::uint64_t> local_histogram(n * n, 0);
+    for (;;) {
+      const std::uint64_t b = next++;
+      if (b >= blocks) break;
+      BlockSums s;
+      s.disc.assign(spec.eps.size(), 0);
+      s.joint.assign(spec.eps.size() * spec.delta.size(), 0);
+      s.radii.assign(radii2.size(), 0);
+      Rng rng = Rng::stream(options.seed, b);
+      const std::uint64_t draws = std::min(block, options.samples - b * block);
+      s.draws = draws;
+      for (std::uint64_t i = 0; i < draws; ++i) {
+        // The running product as position, rotation (cos, sin) and angle: one sincos per
+        // random rotation, none for the fixed factors (precomputed).
+        double px = 0.0, py = 0.0, c = 1.0, sn = 0.0, angle = 0.0;
+        for (std::size_t k = 0; k < factors.size(); ++k) {
+          const bool fixed = fixed_factor[k];
+          const SE2 h = fixed ? fixed_pose[k] : factors[k]->sample(rng);
+          px += c * h.x() - sn * h.y();
+          py += sn * h.x() + c * h.y();
+          if (h.theta() != 0.0) {
+            const double hc = fixed ? fixed_cos[k] : std::cos(h.theta()),
+                         hs = fixed ? fixed_sin[k] : std::sin(h.theta());
+            const double nc = c * hc - sn * hs;
+            sn = sn * hc + c * hs;
+            c = nc;
+            angle += h.theta();
+          }
+        }
+        const SE2 g(px, py, angle);
+        const double zx = g.x() - x0.x(), zy = g.y() - x0.y();
+        const double d2 = zx * zx + zy * zy;
+        const Eigen::Vector2d local = inverse.act(g.translation());
+        const double dt = wrap_angle(g.theta() - theta0);
+        for (std::size_t e = 0; e < eps2.size(); ++e) {
+          if (d2 < eps2[e]) {
+            ++s.disc[e];
+            for (std::size_t d = 0; d < spec.delta.size(); ++d)
+              if (std::abs(dt) < spec.delta[d]) ++s.joint[e * spec.delta.size() + d];
+          }
+        }
+        for (std::size_t r = 0; r < radii2.size(); ++r) s.radii[r] += d2 < radii2[r];
+        {
+          ++s.in_disc;
+          s.sx += zx;
+          s.sy += zy;
+          s.sxx += zx * zx;
+          s.sxy += zx * zy;
+          s.syy += zy * zy;
+        }
+        const double half = std::sin(0.5 * dt);
+        s.s_one_minus_cos += 2.0 * half * half;
+        s.s_sin += std::sin(dt);
+        if (n) {
+          const Eigen::Vector2d u = local - answers.hdr_origin;
+          const double fi = (u.x() - hdr_lo) / hdr_step, fj = (u.y() - hdr_lo) / hdr_step;
+          if (fi >= 0.0 && fj >= 0.0 && fi < static_cast<double>(n) && fj < static_cast<double>(n))
+            ++local_histogram[static_cast<std::size_t>(fi) * n + static_cast<std::size_t>(fj)];
+        }
+      }
+      sums[b] = std::move(s);
+    }
+    std::lock_guard<std::mutex> lock(hist_mutex);
+    for (std::size_t i = 0; i < local_histogram.size(); ++i) histogram[i] += local_histogram[i];
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+
+  // Combine in block order.
+  QueryMonteCarlo mc;
+  mc.samples = options.samples;
+  mc.seed = options.seed;
+  const double total = static_cast<double>(options.samples);
+  auto binomial = [&](std::uint64_t count) {
+    const double p = static_cast<double>(count) / total;
+    return Estimate{p, std::sqrt(std::max(p * (1.0 - p), 1.0 / total) / total)};
+  };
+  std::vector<std::uint64_t> disc(spec.eps.size(), 0),
+      joint(spec.eps.size() * spec.delta.size(), 0), radii(radii2.size(), 0);
+  std::uint64_t in_disc = 0;
+  double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0, somc = 0, ssin = 0;
+  for (const auto& s : sums) {
+    for (std::size_t i = 0; i < disc.size(); ++i) disc[i] += s.disc[i];
+    for (std::size_t i = 0; i < joint.size(); ++i) joint[i] += s.joint[i];
+    for (std::size_t i = 0; i < radii.size(); ++i) radii[i] += s.radii[i];
+    in_disc += s.in_disc;
+    sx += s.sx, sy += s.sy, sxx += s.sxx, sxy += s.sxy, syy += s.syy;
+    somc += s.s_one_minus_cos, ssin += s.s_sin;
+  }
+  for (auto c : disc) mc.disc.push_back(binomial(c));
+  for (auto c : joint) mc.joint.push_back(binomial(c));
+  for (auto c : radii) mc.radii.push_back(binomial(c));
+
+  // Moments: values from all draws, standard errors from the spread of the block values.
+  struct Stat {
+    double mx, my, cxx, cxy, cyy, omc, sn;
+  };
+  auto stat_of = [&](double n_in, double ax, double ay, double axx, double axy, double ayy,
+                     double n_all, double omc, double sn) {
+    const double mx = ax / n_in, my = ay / n_in;
+    return Stat{
+        x0.x() + mx, x0.y() + my, axx / n_in - mx * mx, axy / n_in - mx * my, ayy / n_in - my * my,
+        omc / n_all, sn / n_all};
+  };
+  const Stat all = stat_of(static_cast<double>(std::max<std::uint64_t>(in_disc, 1)), sx, sy, sxx,
+                           sxy, syy, total, somc, ssin);
+  std::vector<Stat> per_block;
+  for (const auto& s : sums)
+    if (s.in_disc > 1)
+      per_block.push_back(stat_of(static_cast<double>(s.in_disc), s.sx, s.sy, s.sxx, s.sxy, s.syy,
+                                  static_cast<double>(s.draws), s.s_one_minus_cos, s.s_sin));
+  auto batch_error = [&](double Stat::*member) {
+    const double b = static_cast<double>(per_block.size());
+    if (b < 2) return 0.0;
+    double mean = 0.0, var = 0.0;
+    for (const auto& s : per_block) mean += s.*member;
+    mean /= b;
+    for (const auto& s : per_block) var += (s.*member - mean) * (s.*member - mean);
+    return std::sqrt(var / (b - 1.0) / b);
+  };
+  mc.mean_x = {all.mx, batch_error(&Stat::mx)};
+  mc.mean_y = {all.my, batch_error(&Stat::my)};
+  mc.cov_xx = {all.cxx, batch_error(&Stat::cxx)};
+  mc.cov_xy = {all.cxy, batch_error(&Stat::cxy)};
+  mc.cov_yy = {all.cyy, batch_error(&Stat::cyy)};
+  mc.orientation_one_minus_cos = {all.omc, batch_error(&Stat::omc)};
+  mc.orientation_sin = {all.sn, batch_error(&Stat::sn)};
+
+  // HDR: the Monte Carlo mass of the cells the Fourier method put in each region.
+  if (n) {
+    std::vector<std::size_t> order(n * n);
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+      return answers.hdr_grid.values[x] > answers.hdr_grid.values[y];
+    });
+    for (const auto& h : answers.hdr) {
+      std::uint64_t count = 0;
+      for (std::size_t c = 0; c < h.cells; ++c) count += histogram[order[c]];
+      mc.hdr.push_back(binomial(count));
+      mc.hdr_fourier_mass.push_back({h.mass, 0.0});
+    }
+  }
+  mc.seconds = seconds_since(start);
+  return mc;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reports
+
+double ReportUnits::rad_to_angle() const { return angle == "deg" ? 180.0 / pi : 1.0; }
+
+std::vector<QueryComparison> compare_queries(const QuerySpec& spec, const QueryAnswers& a,
+                                             const QueryMonteCarlo& mc) {
+  std::vector<QueryComparison> out;
+  auto add = [&](std::string name, double f, const Estimate& e) {
+    const double se = std::max(e.standard_error, 1e-300);
+    out.push_back({std::move(name), f, e.value, e.standard_error, (f - e.value) / se});
+  };
+  auto num = [](double v) {
+    std::ostringstream s;
+    s << std::setprecision(6) << v;
+    return s.str();
+  };
+  for (std::size_t i = 0; i < a.disc.size() && i < mc.disc.size(); ++i)
+    add("P(|x - x0| < " + num(a.disc[i].eps) + ")", a.disc[i].probability, mc.disc[i]);
+  for (std::size_t i = 0; i < a.joint.size() && i < mc.joint.size(); ++i)
+    add("P(|x - x0| < " + num(a.joint[i].eps) + ", |theta - theta0| < " + num(a.joint[i].delta) +
+            " rad)",
+        a.joint[i].probability, mc.joint[i]);
+  for (std::size_t i = 0; i < a.radii.size() && i < mc.radii.size(); ++i)
+    add("P(|x - x0| < r_" + num(a.radii[i].probability) + " = " + num(a.radii[i].radius) + ")",
+        a.radii[i].probability, mc.radii[i]);
+  for (std::size_t i = 0; i < a.hdr.size() && i < mc.hdr.size(); ++i)
+    add("mass of HDR_" + num(a.hdr[i].probability) + " cells", a.hdr[i].mass, mc.hdr[i]);
+  if (spec.moments) {
+    add("mean x", a.moments.mean.x(), mc.mean_x);
+    add("mean y", a.moments.mean.y(), mc.mean_y);
+    add("cov xx", a.moments.covariance(0, 0), mc.cov_xx);
+    add("cov xy", a.moments.covariance(0, 1), mc.cov_xy);
+    add("cov yy", a.moments.covariance(1, 1), mc.cov_yy);
+    add("E[1 - cos(theta - theta0)]", 1.0 - a.moments.orientation.real(),
+        mc.orientation_one_minus_cos);
+    add("E[sin(theta - theta0)]", a.moments.orientation.imag(), mc.orientation_sin);
+  }
+  return out;
+}
+
+nlohmann::json queries_to_json(const QuerySpec& spec, const QueryAnswers& a,
+                               const QueryMonteCarlo* mc, const ReportUnits& units) {
+  const double ang = units.rad_to_angle();
+  nlohmann::json j;
+  j["units"] = {{"length", units.length}, {"angle", units.angle}};
+  j["target"] = {
+      {"x", spec.target.x()}, {"y", spec.target.y()}, {"theta", spec.target.theta() * ang}};
+  j["frame"] = {{"x", a.frame.x()}, {"y", a.frame.y()}, {"theta", a.frame.theta() * ang}};
+  j["seconds"] = a.seconds;
+  auto attach = [&](nlohmann::json& entry, double fourier, const Estimate& e) {
+    entry["monte_carlo"] = e.value;
+    entry["standard_error"] = e.standard_error;
+    entry["z"] = (fourier - e.value) / std::max(e.standard_error, 1e-300);
+  };
+  for (std::size_t i = 0; i < a.disc.size(); ++i) {
+    nlohmann::json e{{"eps", a.disc[i].eps}, {"probability", a.disc[i].probability}};
+    if (mc) attach(e, a.disc[i].probability, mc->disc[i]);
+    j["disc"].push_back(e);
+  }
+  for (std::size_t i = 0; i < a.joint.size(); ++i) {
+    nlohmann::json e{{"eps", a.joint[i].eps},
+                     {"delta", a.joint[i].delta * ang},
+                     {"probability", a.joint[i].probability},
+                     {"period", a.joint[i].period * ang},
+                     {"frequencies", a.joint[i].frequencies},
+                     {"truncation_estimate", a.joint[i].truncation}};
+    if (mc) attach(e, a.joint[i].probability, mc->joint[i]);
+    j["joint"].push_back(e);
+  }
+  for (std::size_t i = 0; i < a.radii.size(); ++i) {
+    nlohmann::json e{{"probability", a.radii[i].probability}, {"radius", a.radii[i].radius}};
+    if (mc) {
+      e["monte_carlo_probability_within"] = mc->radii[i].value;
+      e["standard_error"] = mc->radii[i].standard_error;
+      e["z"] = (a.radii[i].probability - mc->radii[i].value) /
+               std::max(mc->radii[i].standard_error, 1e-300);
+    }
+    j["radii"].push_back(e);
+  }
+  for (std::size_t i = 0; i < a.hdr.size(); ++i) {
+    nlohmann::json e{{"probability", a.hdr[i].probability},
+                     {"level", a.hdr[i].level},
+                     {"area", a.hdr[i].area},
+                     {"cells", a.hdr[i].cells},
+                     {"fourier_mass_of_cells", a.hdr[i].mass}};
+    if (mc) {
+      e["monte_carlo_mass_of_cells"] = mc->hdr[i].value;
+      e["standard_error"] = mc->hdr[i].standard_error;
+      e["z"] = (a.hdr[i].mass - mc->hdr[i].value) / std::max(mc->hdr[i].standard_error, 1e-300);
+    }
+    j["hdr"].push_back(e);
+  }
+  if (spec.moments) {
+    const auto& m = a.moments;
+    const double circular_mean = spec.target.theta() + std::arg(m.orientation);
+    nlohmann::json e{
+        {"support_radius", m.radius},
+        {"mean", {m.mean.x(), m.mean.y()}},
+        {"covariance",
+         {{m.covariance(0, 0), m.covariance(0, 1)}, {m.covariance(1, 0), m.covariance(1, 1)}}},
+        {"orientation_circular_mean", wrap_angle(circular_mean) * ang},
+        {"orientation_circular_stddev", std::sqrt(-2.0 * std::log(std::abs(m.orientation))) * ang}};
+    if (mc) {
+      e["monte_carlo"] = {
+          {"mean", {mc->mean_x.value, mc->mean_y.value}},
+          {"covariance",
+           {{mc->cov_xx.value, mc->cov_xy.value}, {mc->cov_xy.value, mc->cov_yy.value}}},
+          {"orientation_circular_mean",
+           wrap_angle(spec.target.theta() + std::atan2(mc->orientation_sin.value,
+                                                       1.0 - mc->orientation_one_minus_cos.value)) *
+               ang}};
+    }
+    j["moments"] = e;
+  }
+  if (mc) {
+    j["monte_carlo"] = {{"samples", mc->samples}, {"seed", mc->seed}, {"seconds", mc->seconds}};
+    double worst = 0.0;
+    for (const auto& c : compare_queries(spec, a, *mc)) worst = std::max(worst, std::abs(c.z));
+    j["largest_abs_z"] = worst;
+  }
+  return j;
+}
+
+std::string format_queries(const QuerySpec& spec, const QueryAnswers& a, const QueryMonteCarlo* mc,
+                           const ReportUnits& units) {
+  const double ang = units.rad_to_angle();
+  const std::string& lu = units.length;
+  std::ostringstream out;
+  out << std::setprecision(5);
+  out << "  queries about x0 = (" << spec.target.x() << ", " << spec.target.y() << ") " << lu
+      << ", theta0 = " << spec.target.theta() * ang << " " << units.angle
+      << (mc ? "   [Monte Carlo +- SE, z]" : "") << "\n";
+  auto mc_text = [&](double f, const Estimate& e) {
+    std::ostringstream s;
+    s << std::setprecision(5) << "   MC " << e.value << " +- " << std::setprecision(2)
+      << e.standard_error << "  z " << std::fixed << std::setprecision(1)
+      << (f - e.value) / std::max(e.standard_error, 1e-300);
+    return s.str();
+  };
+  for (std::size_t i = 0; i < a.disc.size(); ++i)
+    out << "    P(|x - x0| < " << a.disc[i].eps << " " << lu << ") = " << a.disc[i].probability
+        << (mc ? mc_text(a.disc[i].probability, mc->disc[i]) : "") << "\n";
+  for (std::size_t i = 0; i < a.joint.size(); ++i)
+    out << "    P(|x - x0| < " << a.joint[i].eps << " " << lu << ", |theta - theta0| < "
+        << a.joint[i].delta * ang << " " << units.angle << ") = " << a.joint[i].probability
+        << (mc ? mc_text(a.joint[i].probability, mc->joint[i]) : "") << "\n";
+  for (std::size_t i = 0; i < a.radii.size(); ++i)
+    out << "    radius holding " << a.radii[i].probability * 100 << " %: " << a.radii[i].radius
+        << " " << lu << (mc ? mc_text(a.radii[i].probability, mc->radii[i]) : "") << "\n";
+  for (std::size_t i = 0; i < a.hdr.size(); ++i)
+    out << "    highest-density region " << a.hdr[i].probability * 100 << " %: area "
+        << a.hdr[i].area << " " << lu << "^2, level " << a.hdr[i].level << " /" << lu << "^2"
+        << (mc ? mc_text(a.hdr[i].mass, mc->hdr[i]) : "") << "\n";
+  if (spec.moments) {
+    const auto& m = a.moments;
+    out << "    mean (" << m.mean.x() << ", " << m.mean.y() << ") " << lu << ", std ("
+        << std::sqrt(m.covariance(0, 0)) << ", " << std::sqrt(m.covariance(1, 1)) << ") " << lu
+        << ", corr " << m.covariance(0, 1) / std::sqrt(m.covariance(0, 0) * m.covariance(1, 1))
+        << "; orientation mean " << wrap_angle(spec.target.theta() + std::arg(m.orientation)) * ang
+        << " " << units.angle << ", circular std "
+        << std::sqrt(-2.0 * std::log(std::abs(m.orientation))) * ang << " " << units.angle << "\n";
+    if (mc)
+      out << "      MC mean (" << mc->mean_x.value << ", " << mc->mean_y.value << "), std ("
+          << std::sqrt(mc->cov_xx.value) << ", " << std::sqrt(mc->cov_yy.value) << ")\n";
+  }
+  if (mc) {
+    double worst = 0.0;
+    for (const auto& c : compare_queries(spec, a, *mc)) worst = std::max(worst, std::abs(c.z));
+    out << "    Monte Carlo: " << mc->samples << " samples (seed " << mc->seed << "), largest |z| "
+        << std::fixed << std::setprecision(2) << worst << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace kinerr
