@@ -10,6 +10,7 @@
 #include "kinerr/se2/exact.hpp"
 #include "kinerr/se2/spectrum.hpp"
 #include "kinerr/se2/synthesis.hpp"
+#include "kinerr/se2/factorize.hpp"
 
 namespace {
 

@@ -6,6 +6,7 @@
 #include "kinerr/core/grid.hpp"
 #include "kinerr/se2/chain.hpp"
 #include "kinerr/se2/sampling.hpp"
+#include "kinerr/se2/factorize.hpp"
 
 namespace {
 

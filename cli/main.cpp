@@ -14,6 +14,7 @@
 #include "kinerr/core/errors.hpp"
 #include "kinerr/app/io.hpp"
 #include "kinerr/app/plot.hpp"
+#include "kinerr/app/resources.hpp"
 #include "kinerr/app/run.hpp"
 #include "kinerr/se2/exact.hpp"
 #include "progress_bar.hpp"

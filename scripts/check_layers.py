@@ -24,11 +24,11 @@ STAGES = {
              "simd_kernels", "quadrature", "bessel_fit", "bessel", "provenance", "grid"],
     "circle": ["angle", "joint_error", "joint_error_families", "line_error"],
     "so3": ["factors"],
-    "se2": ["group", "lie", "chain", "factor", "link_error", "spectrum", "tool_frame", "factors",
+    "se2": ["group", "lie", "link_error_models", "chain", "spectrum", "factors", "link_error", "factorize", "tool_frame",
             "synthesis", "exact", "resolution", "accuracy", "gaussian", "sampling", "queries",
             "diagnostics"],
     "se3": [],
-    "app": ["csv", "provenance_json", "io", "plot", "resources", "config", "run"],
+    "app": ["csv", "provenance_json", "io", "plot", "limits", "config", "resources", "run"],
 }
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*"([^"]+)"', re.M)

@@ -1,18 +1,10 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds kinerr and runs the whole test suite (Release, build/), then
-# the suite again under AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/) and the
-# loaders' fuzz targets for a bounded time (build-fuzz/). Fails if any stage fails.
+# Installs what is missing, builds kinerr (Release, build/) and runs its whole test suite. The
+# deeper checks (the suite under AddressSanitizer + UndefinedBehaviorSanitizer, bounded fuzzing)
+# are scripts/test_sanitizers.sh and scripts/fuzz.sh, which CI (.ci/run) runs after this.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-stage() {
-  local name=$1 start=$SECONDS
-  shift
-  echo "== $name"
-  "$@"
-  echo "== $name: passed in $((SECONDS - start)) s"
-}
+source scripts/stage.sh
 bash scripts/setup.sh
 stage "build (Release)" bash scripts/build.sh
 stage "test suite (Release)" ctest --test-dir build --output-on-failure -j "$(nproc)"
-stage "test suite under ASan + UBSan" bash scripts/test_sanitizers.sh
-stage "fuzzing (bounded)" bash scripts/fuzz.sh

@@ -14,8 +14,12 @@ add_library(kinerr
   core/simd_kernels.cpp
   circle/joint_error.cpp
   circle/joint_error_families.cpp
+  se2/lie.cpp
+  se2/link_error_models.cpp
   se2/chain.cpp
+  se2/factors.cpp
   se2/link_error.cpp
+  se2/factorize.cpp
   se2/spectrum.cpp
   se2/synthesis.cpp
   se2/exact.cpp
@@ -53,6 +57,7 @@ endif()
 add_library(kinerr_app
   app/csv.cpp
   app/config.cpp
+  app/limits.cpp
   app/resources.cpp
   app/run.cpp
   app/io.cpp

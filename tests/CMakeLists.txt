@@ -32,3 +32,11 @@ if(KINERR_INSTALL)
                    ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(install_and_consume PROPERTIES TIMEOUT 600)
 endif()
+
+# The include graph points down the layers and has no circle (docs/architecture.md).
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME check_layers
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_layers.py
+                   ${PROJECT_SOURCE_DIR})
+endif()

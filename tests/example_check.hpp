@@ -11,6 +11,7 @@
 #include "kinerr/app/config.hpp"
 #include "kinerr/app/run.hpp"
 #include "kinerr/se2/queries.hpp"
+#include "kinerr/se2/factorize.hpp"
 
 namespace kinerr::testing {
 

@@ -17,6 +17,7 @@
 #include "kinerr/se2/accuracy.hpp"
 #include "kinerr/se2/exact.hpp"
 #include "kinerr/se2/spectrum.hpp"
+#include "kinerr/se2/factorize.hpp"
 #include "test_support.hpp"
 
 namespace {

@@ -21,6 +21,7 @@
 #include "kinerr/se2/sampling.hpp"
 #include "kinerr/se2/spectrum.hpp"
 #include "kinerr/se2/synthesis.hpp"
+#include "kinerr/se2/factorize.hpp"
 #include "test_support.hpp"
 
 namespace {

@@ -17,6 +17,7 @@
 #include "kinerr/se2/link_error.hpp"
 #include "kinerr/se2/queries.hpp"
 #include "kinerr/se2/synthesis.hpp"
+#include "kinerr/se2/factorize.hpp"
 #include "test_support.hpp"
 
 namespace {

@@ -22,6 +22,7 @@
 #include "kinerr/app/run.hpp"
 #include "kinerr/se2/sampling.hpp"
 #include "kinerr/se2/spectrum.hpp"
+#include "kinerr/se2/factorize.hpp"
 
 namespace kinerr {
 namespace {

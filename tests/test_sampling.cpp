@@ -19,6 +19,7 @@
 #include "kinerr/se2/group.hpp"
 #include "kinerr/se2/chain.hpp"
 #include "kinerr/se2/sampling.hpp"
+#include "kinerr/se2/factorize.hpp"
 #include "test_support.hpp"
 
 namespace {

@@ -21,6 +21,7 @@
 #include "kinerr/se2/group.hpp"
 #include "kinerr/se2/chain.hpp"
 #include "kinerr/se2/spectrum.hpp"
+#include "kinerr/se2/factorize.hpp"
 #include "test_support.hpp"
 
 namespace {

@@ -23,6 +23,7 @@
 #include "kinerr/se2/chain.hpp"
 #include "kinerr/se2/spectrum.hpp"
 #include "kinerr/se2/synthesis.hpp"
+#include "kinerr/se2/factorize.hpp"
 #include "test_support.hpp"
 
 namespace {

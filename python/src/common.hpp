@@ -17,6 +17,7 @@
 #include "kinerr/core/grid.hpp"
 #include "kinerr/circle/joint_error.hpp"
 #include "kinerr/se2/chain.hpp"
+#include "kinerr/se2/factorize.hpp"
 #include "kinerr/se2/link_error.hpp"
 
 namespace kinerr::python {

@@ -5,6 +5,7 @@
 #include "kinerr/core/errors.hpp"
 #include "kinerr/core/random.hpp"
 #include "kinerr/se2/group.hpp"
+#include "kinerr/se2/factorize.hpp"
 
 namespace kinerr::python {
 

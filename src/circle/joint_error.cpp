@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "kinerr/core/errors.hpp"
+#include "kinerr/core/quadrature.hpp"
 #include "kinerr/circle/angle.hpp"
 
 namespace kinerr {
@@ -89,6 +90,23 @@ nlohmann::json WrappedNormal::describe() const {
     j["convention"] = "standard";
   }
   return j;
+}
+
+AngleErrorMoments angle_error_moments(const AngleErrorModel& model) {
+  if (const auto* normal = dynamic_cast<const WrappedNormal*>(&model))
+    return {0.0, normal->stddev() * normal->stddev()};
+  // E e = pi - int F,  E e^2 = pi^2 - 2 int e F  (integration by parts on [-pi, pi)).
+  std::vector<double> nodes, weights;
+  composite_gauss_legendre(-pi, pi, 4096, 4, nodes, weights);
+  double int_f = 0.0, int_ef = 0.0;
+  for (std::size_t k = 0; k < nodes.size(); ++k) {
+    const double f = model.cdf(nodes[k]);
+    int_f += weights[k] * f;
+    int_ef += weights[k] * nodes[k] * f;
+  }
+  const double mean = pi - int_f;
+  const double second = pi * pi - 2.0 * int_ef;
+  return {mean, std::max(second - mean * mean, 0.0)};
 }
 
 }  // namespace kinerr

@@ -42,4 +42,20 @@ void gauss_legendre_rule(int order, std::vector<double>& nodes, std::vector<doub
   if (order % 2 == 1) nodes[static_cast<std::size_t>(order / 2)] = 0.0;
 }
 
+void composite_gauss_legendre(double a, double b, std::size_t panels, int order,
+                              std::vector<double>& nodes, std::vector<double>& weights) {
+  std::vector<double> x, w;
+  gauss_legendre_rule(order, x, w);
+  nodes.clear();
+  weights.clear();
+  const double width = (b - a) / static_cast<double>(panels);
+  for (std::size_t panel = 0; panel < panels; ++panel) {
+    const double mid = a + (static_cast<double>(panel) + 0.5) * width;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      nodes.push_back(mid + 0.5 * width * x[i]);
+      weights.push_back(0.5 * width * w[i]);
+    }
+  }
+}
+
 }  // namespace kinerr

@@ -12,6 +12,7 @@
 #include "core/i_power.hpp"
 #include "kinerr/core/errors.hpp"
 #include "kinerr/core/quadrature.hpp"
+#include "kinerr/se2/factorize.hpp"
 
 namespace kinerr {
 

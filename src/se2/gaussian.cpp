@@ -13,6 +13,7 @@
 
 #include "kinerr/core/errors.hpp"
 #include "kinerr/core/quadrature.hpp"
+#include "kinerr/se2/factorize.hpp"
 #include "kinerr/core/parallel.hpp"
 #include "core/parallel_for.hpp"
 
@@ -21,35 +22,6 @@ namespace kinerr {
 namespace {
 
 constexpr double pi = std::numbers::pi;
-
-/// sin(w/2) / (w/2), with its series near 0.
-double half_sinc(double w) {
-  const double h = 0.5 * w;
-  return std::abs(h) < 1e-4 ? 1.0 - h * h / 6.0 : std::sin(h) / h;
-}
-
-Eigen::Matrix2d rotation(double a) {
-  Eigen::Matrix2d r;
-  r << std::cos(a), -std::sin(a), std::sin(a), std::cos(a);
-  return r;
-}
-
-/// Composite Gauss-Legendre rule on [a, b] with `panels` panels of `order` nodes.
-void composite_rule(double a, double b, std::size_t panels, int order, std::vector<double>& nodes,
-                    std::vector<double>& weights) {
-  std::vector<double> x, w;
-  gauss_legendre_rule(order, x, w);
-  nodes.clear();
-  weights.clear();
-  const double width = (b - a) / static_cast<double>(panels);
-  for (std::size_t panel = 0; panel < panels; ++panel) {
-    const double mid = a + (static_cast<double>(panel) + 0.5) * width;
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      nodes.push_back(mid + 0.5 * width * x[i]);
-      weights.push_back(0.5 * width * w[i]);
-    }
-  }
-}
 
 void require_covariance(const Eigen::Matrix3d& sigma) {
   if (!sigma.allFinite()) throw InvalidInput("covariance", "must be finite");
@@ -118,8 +90,8 @@ class PositionIntegral {
     const auto limit = static_cast<double>(kMaxGaussianOmegaNodes / kOrder);
     const auto panels = static_cast<std::size_t>(std::max(1.0, std::min(wanted, limit)));
     std::vector<double> nodes, weights;
-    composite_rule(-half_range, half_range, panels, kOrder, nodes, weights);
-    const Eigen::Matrix2d rt = rotation(g.mean.theta()).transpose();
+    composite_gauss_legendre(-half_range, half_range, panels, kOrder, nodes, weights);
+    const Eigen::Matrix2d rt = rotation_matrix(g.mean.theta()).transpose();
     for (std::size_t k = 0; k < nodes.size(); ++k) {
       const double w = nodes[k];
       const double det_v = half_sinc(w) * half_sinc(w);
@@ -128,7 +100,7 @@ class PositionIntegral {
       const double weight = weights[k] * normal / det_v * cond_.c_norm;
       if (!(weight > 1e-300)) continue;
       Node node;
-      node.a = rotation(-0.5 * w) * rt / half_sinc(w);  // V(w)^{-1} R_mu^T
+      node.a = rotation_matrix(-0.5 * w) * rt / half_sinc(w);  // V(w)^{-1} R_mu^T
       node.shift = cond_.b * w;
       node.weight = weight;
       nodes_.push_back(node);
@@ -139,7 +111,7 @@ class PositionIntegral {
   double operator()(double x, double y) const {
     const Eigen::Vector2d d(x - g_.mean.x(), y - g_.mean.y());
     if (nodes_.empty()) {
-      const Eigen::Vector2d u = rotation(g_.mean.theta()).transpose() * d;
+      const Eigen::Vector2d u = rotation_matrix(g_.mean.theta()).transpose() * d;
       return cond_.c_norm * std::exp(-0.5 * u.dot(cond_.c_inverse * u));
     }
     double sum = 0.0;
@@ -174,52 +146,6 @@ nlohmann::json describe(const SE2Gaussian& g) {
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
-Eigen::Matrix2d se2_exp_translation_jacobian(double omega) {
-  return half_sinc(omega) * rotation(0.5 * omega);
-}
-
-SE2 se2_exp(const Eigen::Vector3d& xi) {
-  const Eigen::Vector2d t = se2_exp_translation_jacobian(xi(2)) * xi.head<2>();
-  return {t.x(), t.y(), xi(2)};
-}
-
-Eigen::Vector3d se2_log(const SE2& g) {
-  const double w = g.theta();
-  const Eigen::Vector2d v = rotation(-0.5 * w) * g.translation() / half_sinc(w);
-  return {v.x(), v.y(), w};
-}
-
-Eigen::Matrix3d se2_adjoint(const SE2& g) {
-  Eigen::Matrix3d ad = Eigen::Matrix3d::Identity();
-  ad.block<2, 2>(0, 0) = rotation(g.theta());
-  ad(0, 2) = g.y();
-  ad(1, 2) = -g.x();
-  return ad;
-}
-
-Eigen::Matrix3d se2_ad(const Eigen::Vector3d& xi) {
-  Eigen::Matrix3d ad;
-  ad << 0.0, -xi(2), xi(1), xi(2), 0.0, -xi(0), 0.0, 0.0, 0.0;
-  return ad;
-}
-
-AngleErrorMoments angle_error_moments(const AngleErrorModel& model) {
-  if (const auto* normal = dynamic_cast<const WrappedNormal*>(&model))
-    return {0.0, normal->stddev() * normal->stddev()};
-  // E e = pi - int F,  E e^2 = pi^2 - 2 int e F  (integration by parts on [-pi, pi)).
-  std::vector<double> nodes, weights;
-  composite_rule(-pi, pi, 4096, 4, nodes, weights);
-  double int_f = 0.0, int_ef = 0.0;
-  for (std::size_t k = 0; k < nodes.size(); ++k) {
-    const double f = model.cdf(nodes[k]);
-    int_f += weights[k] * f;
-    int_ef += weights[k] * nodes[k] * f;
-  }
-  const double mean = pi - int_f;
-  const double second = pi * pi - 2.0 * int_ef;
-  return {mean, std::max(second - mean * mean, 0.0)};
-}
-
 const char* to_string(GaussianOrder order) {
   return order == GaussianOrder::first ? "first_order" : "second_order";
 }
@@ -285,19 +211,6 @@ SE2Gaussian propagate_gaussian(const SE2Chain& chain, GaussianOrder order) {
   return propagate_gaussian(factors, order);
 }
 
-ExpCoordinateMoments SE2Factor::exp_coordinate_moments() const {
-  ExpCoordinateMoments out;
-  if (deterministic()) return out;
-  const SE2 inverse = nominal().inverse();
-  const auto values = enumerate(1024);
-  for (const auto& v : values) out.mean += v.weight * se2_log(inverse * v.pose);
-  for (const auto& v : values) {
-    const Eigen::Vector3d d = se2_log(inverse * v.pose) - out.mean;
-    out.covariance += v.weight * d * d.transpose();
-  }
-  return out;
-}
-
 // ---------------------------------------------------------------------------------------------
 GridDensity gaussian_density(const SE2Gaussian& gaussian, const GridDensity& grid, int threads) {
   require_covariance(gaussian.covariance);
@@ -356,7 +269,7 @@ GridDensity gaussian_density(const SE2Gaussian& gaussian, const GridDensity& gri
       const double floor_w = grid.axes[2].step * grid.axes[2].step / 12.0;
       const Conditional cond = condition(gaussian.covariance, floor_xy, floor_w);
       const double sd = std::sqrt(cond.s);
-      const Eigen::Matrix2d rt = rotation(gaussian.mean.theta()).transpose();
+      const Eigen::Matrix2d rt = rotation_matrix(gaussian.mean.theta()).transpose();
       const Axis &ax = grid.axes[0], &ay = grid.axes[1], &at = grid.axes[2];
       detail::parallel_for(ax.count, thread_count, [&](std::size_t i) {
         for (std::size_t j = 0; j < ay.count; ++j) {
@@ -370,7 +283,7 @@ GridDensity gaussian_density(const SE2Gaussian& gaussian, const GridDensity& gri
               const double w = base + 2.0 * pi * k;
               const double det_v = half_sinc(w) * half_sinc(w);
               if (det_v < 1e-14) continue;
-              const Eigen::Vector2d v = rotation(-0.5 * w) * t / half_sinc(w) - cond.b * w;
+              const Eigen::Vector2d v = rotation_matrix(-0.5 * w) * t / half_sinc(w) - cond.b * w;
               const double q = v.dot(cond.c_inverse * v) + w * w / cond.s;
               if (q < 1400.0)
                 sum += std::exp(-0.5 * q) * cond.c_norm / std::sqrt(2.0 * pi * cond.s) / det_v;

@@ -12,6 +12,7 @@
 #include "kinerr/circle/joint_error_families.hpp"
 #include "kinerr/se2/chain.hpp"
 #include "kinerr/se2/spectrum.hpp"
+#include "kinerr/se2/factors.hpp"
 
 namespace kinerr {
 
@@ -19,11 +20,6 @@ namespace {
 
 using cd = std::complex<double>;
 constexpr double pi = std::numbers::pi;
-
-void require_positive_finite(double value, const std::string& field) {
-  if (!std::isfinite(value) || !(value > 0.0))
-    throw InvalidInput(field, "must be a finite number > 0, got " + std::to_string(value));
-}
 
 const std::pair<std::vector<double>, std::vector<double>>& rule32() {
   static const auto rule = [] {
@@ -47,96 +43,6 @@ double panel_for_frequency(double frequency) { return 32.0 / std::max(frequency,
 int negligible_bessel_order(double x_max) {
   if (!(x_max > 0.0)) return 0;
   return static_cast<int>(std::ceil(x_max + 10.0 * std::cbrt(x_max) + 20.0));
-}
-
-// ---------------------------------------------------------------------------------------------
-// Length error models
-
-NormalLengthError::NormalLengthError(double stddev) : stddev_(stddev) {
-  require_positive_finite(stddev, "length_error.stddev");
-}
-
-double NormalLengthError::pdf(double delta) const {
-  const double z = delta / stddev_;
-  return std::exp(-0.5 * z * z) / (std::sqrt(2.0 * pi) * stddev_);
-}
-
-double NormalLengthError::cdf(double delta) const {
-  return 0.5 * std::erfc(-delta / (std::numbers::sqrt2 * stddev_));
-}
-
-double NormalLengthError::quantile(double u) const {
-  if (!(u > 0.0 && u < 1.0)) throw InvalidInput("quantile.u", "must lie in (0, 1)");
-  // Bisection on the cdf in units of the standard deviation, to 1e-15.
-  double lo = -40.0, hi = 40.0;
-  for (int i = 0; i < 200 && hi - lo > 1e-15; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (0.5 * std::erfc(-mid / std::numbers::sqrt2) < u ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi) * stddev_;
-}
-
-double NormalLengthError::sample(Rng& rng) const { return stddev_ * rng.normal(); }
-
-nlohmann::json NormalLengthError::describe() const {
-  return {{"family", "normal"}, {"stddev", stddev_}};
-}
-
-UniformLengthError::UniformLengthError(double width) : width_(width) {
-  require_positive_finite(width, "length_error.width");
-}
-
-double UniformLengthError::pdf(double delta) const {
-  return (delta >= -0.5 * width_ && delta < 0.5 * width_) ? 1.0 / width_ : 0.0;
-}
-
-double UniformLengthError::cdf(double delta) const {
-  return std::clamp((delta + 0.5 * width_) / width_, 0.0, 1.0);
-}
-
-double UniformLengthError::quantile(double u) const {
-  if (!(u > 0.0 && u < 1.0)) throw InvalidInput("quantile.u", "must lie in (0, 1)");
-  return (u - 0.5) * width_;
-}
-
-double UniformLengthError::sample(Rng& rng) const { return (rng.uniform() - 0.5) * width_; }
-
-double UniformLengthError::smoothness() const { return std::numeric_limits<double>::infinity(); }
-
-nlohmann::json UniformLengthError::describe() const {
-  return {{"family", "uniform"}, {"width", width_}};
-}
-
-// ---------------------------------------------------------------------------------------------
-// Frame error samples
-
-void FrameErrorSamples::validate() const {
-  if (samples.empty())
-    throw InvalidInput("end_frame_error.samples", "needs at least one measured frame");
-  for (std::size_t i = 0; i < samples.size(); ++i)
-    if (!std::isfinite(samples[i].x()) || !std::isfinite(samples[i].y()) ||
-        !std::isfinite(samples[i].theta()))
-      throw InvalidInput("end_frame_error.samples",
-                         "sample " + std::to_string(i) + " is not finite");
-  if (!std::isfinite(position_smoothing) || position_smoothing < 0.0)
-    throw InvalidInput("end_frame_error.position_smoothing", "must be finite and >= 0");
-  if (!std::isfinite(angle_smoothing) || angle_smoothing < 0.0)
-    throw InvalidInput("end_frame_error.angle_smoothing", "must be finite and >= 0");
-}
-
-nlohmann::json FrameErrorSamples::describe() const {
-  double mx = 0, my = 0, mt = 0;
-  for (const SE2& g : samples) {
-    mx += g.x();
-    my += g.y();
-    mt += g.theta();
-  }
-  const double n = static_cast<double>(samples.size());
-  return {{"samples", samples.size()},
-          {"source", source},
-          {"mean", {mx / n, my / n, mt / n}},
-          {"position_smoothing", position_smoothing},
-          {"angle_smoothing_rad", angle_smoothing}};
 }
 
 // ---------------------------------------------------------------------------------------------

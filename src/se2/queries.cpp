@@ -18,6 +18,7 @@
 #include "kinerr/se2/link_error.hpp"
 #include "kinerr/se2/synthesis.hpp"
 #include "kinerr/se2/tool_frame.hpp"
+#include "kinerr/se2/factorize.hpp"
 
 namespace kinerr {
 

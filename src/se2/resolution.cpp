@@ -9,6 +9,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "kinerr/core/errors.hpp"
+#include "kinerr/se2/factorize.hpp"
 
 namespace kinerr {
 
@@ -43,22 +44,6 @@ double bessel_tail(double x, double log_inverse_tolerance) {
 }
 
 }  // namespace
-
-TranslationMoments SE2Factor::translation_moments() const {
-  TranslationMoments out;
-  const auto values =
-      deterministic() ? std::vector<WeightedPose>{{nominal(), 1.0}} : enumerate(1024);
-  for (const auto& v : values) {
-    const cd t(v.pose.x(), v.pose.y()), turn = std::polar(1.0, v.pose.theta());
-    out.mean += v.weight * t;
-    out.abs2 += v.weight * std::norm(t);
-    out.square += v.weight * t * t;
-    out.conj_rotated += v.weight * std::conj(t) * turn;
-    out.rotated += v.weight * t * turn;
-    out.max_radius = std::max(out.max_radius, std::abs(t));
-  }
-  return out;
-}
 
 std::vector<PositionMoments> partial_moments(std::span<const SE2FactorPtr> factors) {
   std::vector<PositionMoments> out(factors.size() + 1);

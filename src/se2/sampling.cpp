@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "kinerr/core/errors.hpp"
+#include "kinerr/se2/factorize.hpp"
 
 namespace kinerr {
 

@@ -7,7 +7,7 @@
 #include <optional>
 #include <string>
 
-#include "kinerr/app/resources.hpp"
+#include "kinerr/app/limits.hpp"
 #include "kinerr/se2/accuracy.hpp"
 #include "kinerr/se2/chain.hpp"
 #include "kinerr/se2/queries.hpp"

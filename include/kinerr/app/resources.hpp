@@ -10,29 +10,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "kinerr/app/limits.hpp"
+
 namespace kinerr {
 
 struct RunConfig;
 struct Resolution;
-
-/// Default time limit of a run: one hour.
-inline constexpr double kDefaultMaxSeconds = 3600.0;
-/// Default memory limit: this fraction of the machine's physical memory (physical_memory_bytes()).
-inline constexpr double kDefaultMemoryFraction = 0.5;
-
-/// Limits a run is checked against before anything runs (config keys limits.max_memory_gb and
-/// limits.max_seconds, CLI --max-memory-gb and --max-seconds).
-struct ResourceLimits {
-  /// Peak memory in bytes; 0: kDefaultMemoryFraction of physical_memory_bytes().
-  double max_memory_bytes = 0.0;
-  /// Estimated wall time in seconds.
-  double max_seconds = kDefaultMaxSeconds;
-  /// max_memory_bytes, or the default when it is 0.
-  double memory_bytes() const;
-};
-
-/// Physical memory of the machine (sysconf), or the cgroup's memory limit if that is smaller.
-std::uint64_t physical_memory_bytes();
 
 /// Cost of one operation, in seconds on one core, as measured by bench/calibrate_resources.cpp
 /// (docs/resources.md has the measurement) with a safety factor. The estimate of each method is

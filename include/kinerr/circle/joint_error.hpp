@@ -69,4 +69,14 @@ class WrappedNormal final : public AngleErrorModel {
   double parameter_;  // the value the user gave (s or sigma2)
 };
 
+/// Mean and variance of a joint error read as a real angle. A WrappedNormal gives (0, s^2) of its
+/// underlying normal (what the designer specified); any other model the moments of its density on
+/// [-pi, pi), from integrals of its cdf: E e = pi - int F, E e^2 = pi^2 - 2 int e F
+/// (4096 Gauss-Legendre panels, so kinks and jumps of the density cost little).
+struct AngleErrorMoments {
+  double mean = 0.0;
+  double variance = 0.0;
+};
+AngleErrorMoments angle_error_moments(const AngleErrorModel& model);
+
 }  // namespace kinerr

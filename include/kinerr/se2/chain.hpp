@@ -18,11 +18,9 @@
 #include "kinerr/circle/joint_error.hpp"
 #include "kinerr/core/random.hpp"
 #include "kinerr/se2/group.hpp"
+#include "kinerr/se2/link_error_models.hpp"
 
 namespace kinerr {
-
-class LengthErrorModel;    // se2/link_error.hpp
-struct FrameErrorSamples;  // se2/link_error.hpp
 
 struct SE2Link {
   double length = 1.0;             ///< L >= 0, in the chain's length unit
@@ -134,13 +132,5 @@ class SE2Factor {
 };
 
 using SE2FactorPtr = std::shared_ptr<const SE2Factor>;
-
-/// Joint rotation R(theta0 + e), e ~ model: F = diag(exp(i n theta0) c_n).
-SE2FactorPtr make_joint_rotation(double nominal_angle, AngleErrorModelPtr model);
-/// Fixed element h: F = U(h^{-1}, p).
-SE2FactorPtr make_fixed_transform(const SE2& h);
-
-/// The chain as factors, base first: [base] R_1 T(L_1) R_2 T(L_2) ... [tool]; identities dropped.
-std::vector<SE2FactorPtr> factorize(const SE2Chain& chain);
 
 }  // namespace kinerr

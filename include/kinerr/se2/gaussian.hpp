@@ -15,31 +15,9 @@
 #include "kinerr/circle/joint_error.hpp"
 #include "kinerr/se2/group.hpp"
 #include "kinerr/se2/chain.hpp"
+#include "kinerr/se2/lie.hpp"
 
 namespace kinerr {
-
-/// exp: se(2) -> SE(2). For xi = (v, omega): exp(xi^) = (V(omega) v, omega) with
-/// V(omega) = [[sin w / w, -(1 - cos w) / w], [(1 - cos w) / w, sin w / w]]
-///          = (sin(w/2) / (w/2)) R(w/2).
-SE2 se2_exp(const Eigen::Vector3d& xi);
-/// The principal logarithm: omega = theta in [-pi, pi), v = V(omega)^{-1} t.
-Eigen::Vector3d se2_log(const SE2& g);
-/// V(omega) of se2_exp() (2 x 2).
-Eigen::Matrix2d se2_exp_translation_jacobian(double omega);
-/// Ad(g) on (v, omega): g exp(xi^) g^{-1} = exp((Ad(g) xi)^), Ad(g) = [[R, (y, -x)^T], [0, 1]].
-Eigen::Matrix3d se2_adjoint(const SE2& g);
-/// ad(xi): [xi, eta] = ad(xi) eta, ad(v, omega) = [[0, -omega, v_y], [omega, 0, -v_x], [0, 0, 0]].
-Eigen::Matrix3d se2_ad(const Eigen::Vector3d& xi);
-
-/// Mean and variance of a joint error read as a real angle. A WrappedNormal gives (0, s^2) of its
-/// underlying normal (what the designer specified); any other model the moments of its density on
-/// [-pi, pi), from integrals of its cdf: E e = pi - int F, E e^2 = pi^2 - 2 int e F
-/// (4096 Gauss-Legendre panels, so kinks and jumps of the density cost little).
-struct AngleErrorMoments {
-  double mean = 0.0;
-  double variance = 0.0;
-};
-AngleErrorMoments angle_error_moments(const AngleErrorModel& model);
 
 /// g = mean exp(xi^), xi ~ N(0, covariance).
 struct SE2Gaussian {
