@@ -14,6 +14,7 @@ add_library(kinerr
   core/simd_kernels.cpp
   circle/joint_error.cpp
   circle/joint_error_families.cpp
+  so3/wigner.cpp
   se2/chain.cpp
   se2/link_error.cpp
   se2/spectrum.cpp
