@@ -15,6 +15,7 @@ add_library(kinerr
   circle/joint_error.cpp
   circle/joint_error_families.cpp
   so3/wigner.cpp
+  so3/spectrum.cpp
   se2/chain.cpp
   se2/link_error.cpp
   se2/spectrum.cpp

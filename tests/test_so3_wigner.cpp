@@ -23,8 +23,9 @@ using kinerr::WignerDelta;
 constexpr double eps = 2.220446049250313e-16;
 // d^l_{mn}(beta) vs the 110-digit reference, absolute (|d| <= 1; entries of a unitary matrix):
 // the recursion for Delta^l takes l steps of relative rounding ~eps each and the sum over k in
-// W2 adds 2l+1 products, so ~l eps = 3e-14 at l = 128 is the expected scale; measured 1.5e-14
-// (docs/accuracy.md). Tolerance 1e-14.
+// W2 adds 2l+1 products, so ~l eps = 3e-14 at l = 128 bounds it; rounding adds at random, so
+// ~sqrt(l) eps = 2.5e-15 is the typical scale; measured 1.6e-15 (docs/accuracy.md). Tolerance
+// 1e-14.
 constexpr double kReferenceTol = 1e-14;
 // Homomorphism and unitarity at degree l: a product of (2l+1)-matrices of unit-norm rows
 // accumulates ~sqrt(2l+1) l eps per entry in the Frobenius norm relative to sqrt(2l+1);
