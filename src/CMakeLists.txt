@@ -16,6 +16,7 @@ add_library(kinerr
   circle/joint_error_families.cpp
   so3/wigner.cpp
   so3/spectrum.cpp
+  so3/marginals.cpp
   se2/chain.cpp
   se2/link_error.cpp
   se2/spectrum.cpp
