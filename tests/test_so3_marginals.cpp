@@ -193,7 +193,7 @@ TEST(So3Marginals, UniformAxisDensityAndBadInput) {
   std::vector<Eigen::MatrixXcd> c{Eigen::MatrixXcd::Ones(1, 1)};
   const kinerr::SO3Spectrum uniform(c);
   for (const auto& s : {uniform, kinerr::SO3Spectrum::isotropic_gaussian(12, 0.3)}) {
-    const kinerr::AxisDensity a = kinerr::axis_density(plan, s, {12, 6}, 3);
+    const kinerr::AxisDensity a = kinerr::axis_density(plan, s, {12, 6});
     for (double v : a.values) EXPECT_NEAR(v, 1.0, kGridTol);
   }
   EXPECT_THROW(kinerr::density_on_grid(plan, uniform, {0, 4, 4}), kinerr::InvalidInput);

@@ -169,8 +169,13 @@ AxisDensity axis_density(const SO3HarmonicPlan& plan, const SO3Spectrum& spectru
   check_band(plan, spectrum);
   check_count("map.n_longitude", map.n_longitude, 4096);
   check_count("map.n_z", map.n_z, 4096);
-  check_count("z_nodes_per_cell", z_nodes_per_cell, 256);
   const int band = spectrum.band_limit();
+  const double dz = 2.0 / map.n_z;
+  if (z_nodes_per_cell == 0) {  // the widest band in t is the polar one
+    const double widest = pi - std::acos(-1.0 + dz);
+    z_nodes_per_cell = std::min(256, int(std::ceil((2 * band + 1) * widest / 4)) + 4);
+  }
+  check_count("z_nodes_per_cell", z_nodes_per_cell, 256);  // after the default
   // h_k = int_0^pi e^{-i k w} (1 - cos w) dw from E(k) = int_0^pi e^{-i k w} dw.
   const auto e_int = [](int k) -> cd {
     if (k == 0) return {pi, 0.0};
@@ -184,12 +189,15 @@ AxisDensity axis_density(const SO3HarmonicPlan& plan, const SO3Spectrum& spectru
   AxisDensity out;
   out.map = map;
   out.values.assign(std::size_t(map.n_longitude) * map.n_z, 0.0);
-  const double dz = 2.0 / map.n_z, dphi = 2 * pi / map.n_longitude;
+  const double dphi = 2 * pi / map.n_longitude;
   std::vector<cd> g(std::size_t(4 * band + 1));
   for (int iz = 0; iz < map.n_z; ++iz)
     for (std::size_t node = 0; node < x.size(); ++node) {
-      const double z = -1.0 + dz * (iz + 0.5 * (x[node] + 1.0));
-      const double theta = std::acos(z);
+      // Gauss-Legendre in the colatitude t over the band (dz = sin t dt): the integrand is a
+      // trigonometric polynomial in t/2, smooth up to the poles, unlike its sqrt(1 - z^2) in z.
+      const double t_hi = std::acos(-1.0 + dz * iz), t_lo = std::acos(-1.0 + dz * (iz + 1));
+      const double theta = t_lo + 0.5 * (t_hi - t_lo) * (x[node] + 1.0);
+      const double node_weight = 0.5 * (t_hi - t_lo) * w[node] * std::sin(theta) / dz;
       // g_q = (1/pi) sum_l (2l+1) sum_{j - j' = q} fhat_{jj'} W_{jj'}, W = d(theta) diag(h) d^T.
       std::fill(g.begin(), g.end(), cd(0.0));
       for (int l = 0; l <= band; ++l) {
@@ -208,7 +216,7 @@ AxisDensity axis_density(const SO3HarmonicPlan& plan, const SO3Spectrum& spectru
                 (2.0 * l + 1.0) / pi * f(j + l, jp + l) * cd(wr(j + l, jp + l), wi(j + l, jp + l));
       }
       // Cell average over [phi0, phi1] x band: sum_q g_q int e^{i q phi} dphi / dphi, times the
-      // node's share w/2 of the band.
+      // node's share of the band.
       for (int ip = 0; ip < map.n_longitude; ++ip) {
         const double phi0 = -pi + dphi * ip, phi1 = phi0 + dphi;
         cd sum = g[std::size_t(2 * band)] * dphi;
@@ -216,7 +224,7 @@ AxisDensity axis_density(const SO3HarmonicPlan& plan, const SO3Spectrum& spectru
           if (q != 0)
             sum += g[std::size_t(q + 2 * band)] *
                    (std::polar(1.0, q * phi1) - std::polar(1.0, q * phi0)) / cd(0.0, double(q));
-        out.values[std::size_t(iz * map.n_longitude + ip)] += 0.5 * w[node] * sum.real() / dphi;
+        out.values[std::size_t(iz * map.n_longitude + ip)] += node_weight * sum.real() / dphi;
       }
     }
   return out;
