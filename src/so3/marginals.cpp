@@ -10,7 +10,9 @@
 #include <string>
 
 #include "core/i_power.hpp"
+#include "core/parallel_for.hpp"
 #include "kinerr/core/errors.hpp"
+#include "kinerr/core/parallel.hpp"
 #include "kinerr/core/quadrature.hpp"
 
 namespace kinerr {
@@ -165,17 +167,14 @@ SO3GridDensity density_on_grid(const SO3HarmonicPlan& plan, const SO3Spectrum& s
 }
 
 AxisDensity axis_density(const SO3HarmonicPlan& plan, const SO3Spectrum& spectrum,
-                         const EqualAreaMap& map, int z_nodes_per_cell) {
+                         const EqualAreaMap& map, int z_nodes_per_cell, int threads) {
   check_band(plan, spectrum);
   check_count("map.n_longitude", map.n_longitude, 4096);
   check_count("map.n_z", map.n_z, 4096);
+  if (z_nodes_per_cell < 0 || z_nodes_per_cell > 256)
+    throw InvalidInput("z_nodes_per_cell", "must be in [0, 256]");
   const int band = spectrum.band_limit();
-  const double dz = 2.0 / map.n_z;
-  if (z_nodes_per_cell == 0) {  // the widest band in t is the polar one
-    const double widest = pi - std::acos(-1.0 + dz);
-    z_nodes_per_cell = std::min(256, int(std::ceil((2 * band + 1) * widest / 4)) + 4);
-  }
-  check_count("z_nodes_per_cell", z_nodes_per_cell, 256);  // after the default
+  const double dz = 2.0 / map.n_z, dphi = 2 * pi / map.n_longitude;
   // h_k = int_0^pi e^{-i k w} (1 - cos w) dw from E(k) = int_0^pi e^{-i k w} dw.
   const auto e_int = [](int k) -> cd {
     if (k == 0) return {pi, 0.0};
@@ -184,48 +183,62 @@ AxisDensity axis_density(const SO3HarmonicPlan& plan, const SO3Spectrum& spectru
   std::vector<cd> h(std::size_t(2 * band + 1));
   for (int k = -band; k <= band; ++k)
     h[std::size_t(k + band)] = e_int(k) - 0.5 * (e_int(k - 1) + e_int(k + 1));
-  std::vector<double> x, w;
-  gauss_legendre_rule(z_nodes_per_cell, x, w);
+  // Colatitude nodes: per band [t_lo, t_hi], Gauss-Legendre in t (dz = sin t dt): the integrand
+  // is a trigonometric polynomial in t, smooth up to the poles, unlike its sqrt(1 - z^2) in z.
+  struct Node {
+    int band_index;
+    double theta, weight;  // weight: share of the band's z-average
+  };
+  std::vector<Node> nodes;
+  for (int iz = 0; iz < map.n_z; ++iz) {
+    const double t_hi = std::acos(std::max(-1.0, -1.0 + dz * iz));
+    const double t_lo = std::acos(std::min(1.0, -1.0 + dz * (iz + 1)));
+    const int count = z_nodes_per_cell > 0
+                          ? z_nodes_per_cell
+                          : std::min(256, int(std::ceil((2 * band + 1) * (t_hi - t_lo) / 4)) + 4);
+    std::vector<double> x, w;
+    gauss_legendre_rule(count, x, w);
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      const double theta = t_lo + 0.5 * (t_hi - t_lo) * (x[k] + 1.0);
+      nodes.push_back({iz, theta, 0.5 * (t_hi - t_lo) * w[k] * std::sin(theta) / dz});
+    }
+  }
+  // g_q(t) = (1/pi) sum_l (2l+1) sum_{j - j' = q} fhat_{jj'} W_{jj'}, W = d(t) diag(h) d(t)^T.
+  std::vector<std::vector<cd>> g(nodes.size());
+  detail::parallel_for(nodes.size(), resolve_threads(threads), [&](std::size_t i) {
+    std::vector<cd>& gi = g[i];
+    gi.assign(std::size_t(4 * band + 1), cd(0.0));
+    for (int l = 0; l <= band; ++l) {
+      const Eigen::MatrixXd d = plan.wigner().small_d(l, nodes[i].theta);
+      Eigen::VectorXd hr(2 * l + 1), hi(2 * l + 1);
+      for (int k = -l; k <= l; ++k) {
+        hr(k + l) = h[std::size_t(k + band)].real();
+        hi(k + l) = h[std::size_t(k + band)].imag();
+      }
+      const Eigen::MatrixXd wr = d * hr.asDiagonal() * d.transpose();
+      const Eigen::MatrixXd wi = d * hi.asDiagonal() * d.transpose();
+      const Eigen::MatrixXcd& f = spectrum.coefficient(l);
+      for (int j = -l; j <= l; ++j)
+        for (int jp = -l; jp <= l; ++jp)
+          gi[std::size_t(j - jp + 2 * band)] +=
+              (2.0 * l + 1.0) / pi * f(j + l, jp + l) * cd(wr(j + l, jp + l), wi(j + l, jp + l));
+    }
+  });
   AxisDensity out;
   out.map = map;
   out.values.assign(std::size_t(map.n_longitude) * map.n_z, 0.0);
-  const double dphi = 2 * pi / map.n_longitude;
-  std::vector<cd> g(std::size_t(4 * band + 1));
-  for (int iz = 0; iz < map.n_z; ++iz)
-    for (std::size_t node = 0; node < x.size(); ++node) {
-      // Gauss-Legendre in the colatitude t over the band (dz = sin t dt): the integrand is a
-      // trigonometric polynomial in t/2, smooth up to the poles, unlike its sqrt(1 - z^2) in z.
-      const double t_hi = std::acos(-1.0 + dz * iz), t_lo = std::acos(-1.0 + dz * (iz + 1));
-      const double theta = t_lo + 0.5 * (t_hi - t_lo) * (x[node] + 1.0);
-      const double node_weight = 0.5 * (t_hi - t_lo) * w[node] * std::sin(theta) / dz;
-      // g_q = (1/pi) sum_l (2l+1) sum_{j - j' = q} fhat_{jj'} W_{jj'}, W = d(theta) diag(h) d^T.
-      std::fill(g.begin(), g.end(), cd(0.0));
-      for (int l = 0; l <= band; ++l) {
-        const Eigen::MatrixXd d = plan.wigner().small_d(l, theta);
-        Eigen::VectorXd hr(2 * l + 1), hi(2 * l + 1);
-        for (int k = -l; k <= l; ++k) {
-          hr(k + l) = h[std::size_t(k + band)].real();
-          hi(k + l) = h[std::size_t(k + band)].imag();
-        }
-        const Eigen::MatrixXd wr = d * hr.asDiagonal() * d.transpose();
-        const Eigen::MatrixXd wi = d * hi.asDiagonal() * d.transpose();
-        const Eigen::MatrixXcd& f = spectrum.coefficient(l);
-        for (int j = -l; j <= l; ++j)
-          for (int jp = -l; jp <= l; ++jp)
-            g[std::size_t(j - jp + 2 * band)] +=
-                (2.0 * l + 1.0) / pi * f(j + l, jp + l) * cd(wr(j + l, jp + l), wi(j + l, jp + l));
-      }
-      // Cell average over [phi0, phi1] x band: sum_q g_q int e^{i q phi} dphi / dphi, times the
-      // node's share of the band.
-      for (int ip = 0; ip < map.n_longitude; ++ip) {
-        const double phi0 = -pi + dphi * ip, phi1 = phi0 + dphi;
-        cd sum = g[std::size_t(2 * band)] * dphi;
-        for (int q = -2 * band; q <= 2 * band; ++q)
-          if (q != 0)
-            sum += g[std::size_t(q + 2 * band)] *
-                   (std::polar(1.0, q * phi1) - std::polar(1.0, q * phi0)) / cd(0.0, double(q));
-        out.values[std::size_t(iz * map.n_longitude + ip)] += node_weight * sum.real() / dphi;
-      }
+  // Cell average over [phi0, phi1]: sum_q g_q int e^{i q phi} dphi / dphi (in node order, so the
+  // sum does not depend on the thread count).
+  for (std::size_t i = 0; i < nodes.size(); ++i)
+    for (int ip = 0; ip < map.n_longitude; ++ip) {
+      const double phi0 = -pi + dphi * ip, phi1 = phi0 + dphi;
+      cd sum = g[i][std::size_t(2 * band)] * dphi;
+      for (int q = -2 * band; q <= 2 * band; ++q)
+        if (q != 0)
+          sum += g[i][std::size_t(q + 2 * band)] *
+                 (std::polar(1.0, q * phi1) - std::polar(1.0, q * phi0)) / cd(0.0, double(q));
+      out.values[std::size_t(nodes[i].band_index * map.n_longitude + ip)] +=
+          nodes[i].weight * sum.real() / dphi;
     }
   return out;
 }

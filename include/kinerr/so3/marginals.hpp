@@ -81,11 +81,12 @@ struct AxisDensity {
 /// integrated over each cell exactly in longitude and by z_nodes_per_cell-point Gauss-Legendre in
 /// the colatitude t (dz = sin t dt; smooth in t up to the poles, unlike in z). The integrand is a
 /// trigonometric polynomial of degree <= 2L + 1 in t; z_nodes_per_cell = 0 (the default) takes
-/// ceil((2L+1) h / 4) + 4 nodes, h the widest band in t (the polar one); docs/accuracy.md has the
-/// measured convergence. Cost ~4 n_z z_nodes_per_cell sum_l (2l+1)^3 flops.
+/// ceil((2L+1) h / 4) + 4 nodes in a band of width h in t; docs/accuracy.md has the measured
+/// convergence. Cost ~4 (total nodes) sum_l (2l+1)^3 flops; nodes run on `threads` threads (0:
+/// all), results independent of the count.
 /// @throws InvalidInput naming map.n_* (outside [1, 4096]) or z_nodes_per_cell ([0, 256]).
 AxisDensity axis_density(const SO3HarmonicPlan& plan, const SO3Spectrum& spectrum,
-                         const EqualAreaMap& map, int z_nodes_per_cell = 0);
+                         const EqualAreaMap& map, int z_nodes_per_cell = 0, int threads = 1);
 
 /// One roll, pitch or yaw marginal: a density on [lower, upper] w.r.t. the angle and the
 /// probability of an interval, both in closed form from the coefficients (M5).
