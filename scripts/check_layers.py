@@ -23,7 +23,7 @@ STAGES = {
     "core": ["errors", "parallel_for", "parallel", "progress", "random", "i_power",
              "simd_kernels", "quadrature", "bessel_fit", "bessel", "provenance", "grid"],
     "circle": ["angle", "joint_error", "joint_error_families", "line_error"],
-    "so3": ["factors"],
+    "so3": ["factors", "wigner", "spectrum", "marginals"],
     "se2": ["group", "lie", "chain", "factor", "link_error", "spectrum", "tool_frame", "factors",
             "synthesis", "exact", "resolution", "accuracy", "gaussian", "sampling", "queries",
             "diagnostics"],
