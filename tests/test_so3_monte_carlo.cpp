@@ -1,7 +1,8 @@
 // The SO(3) marginals of a 6R arm's orientation error (include/kinerr/so3/marginals.hpp) against
 // a seeded Monte Carlo of the same SO3FactorList drawn by tests/so3_test_support.hpp's sampler
 // (products of exp(angle [axis]x), no harmonic analysis): binned rotation angle, axis cells on the
-// equal-area map, and roll/pitch/yaw, each by a chi-square test.
+// equal-area map, and roll/pitch/yaw, each by a chi-square test; the density on the Euler grid by
+// moments of the matrix entries.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -22,6 +23,9 @@ constexpr std::uint64_t kSeed = 20261219;
 // chi^2 / dof of a correct model has mean 1 and standard deviation sqrt(2 / dof). Five tests at
 // family-wise level ~1e-4 (Bonferroni): each within 4.5 standard deviations, two-sided.
 constexpr double kChiSquareZ = 4.5;
+// Grid moments vs Monte Carlo: 3 two-sided comparisons at family-wise level 1e-3 need
+// z = Phi^-1(1 - 1e-3 / 6) = 3.6; 4 keeps the whole test's level near 1e-4.
+constexpr double kMomentZ = 4.0;
 // Bins with fewer expected counts than this are pooled into one (the chi-square approximation).
 constexpr double kMinExpected = 5.0;
 
@@ -73,9 +77,18 @@ TEST(So3MonteCarlo, SixJointArmMarginalsWithinSamplingNoise) {
   const kinerr::EqualAreaMap map{12, 6};
   std::vector<int> angle(kAngleBins), yaw(kRpyBins), pitch(kRpyBins), roll(kRpyBins),
       axis(std::size_t(map.n_longitude * map.n_z));
+  // Moments E[g(E)] for polynomials g of degree 2 in the matrix entries (band limit 2): the grid
+  // rule below integrates g f (band limit <= 34) exactly.
+  const auto moments = [](const Eigen::Matrix3d& r) {
+    return Eigen::Vector3d(r(0, 0) * r(0, 0), r(0, 1) * r(1, 2), r(2, 2) + r(1, 1) * r(0, 2));
+  };
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sumsq = Eigen::Vector3d::Zero();
   kinerr::Rng rng(kSeed);
   for (int i = 0; i < kSamples; ++i) {
     const Eigen::Matrix3d err = nominal_inverse * kinerr::testing::sample_orientation(arm, rng);
+    const Eigen::Vector3d g = moments(err);
+    sum += g;
+    sumsq += g.cwiseAbs2();
     const Eigen::AngleAxisd aa(err);
     ++angle[std::size_t(bin_of(aa.angle(), 0.0, pi, kAngleBins))];
     const Eigen::Vector3d n = aa.axis();
@@ -88,6 +101,25 @@ TEST(So3MonteCarlo, SixJointArmMarginalsWithinSamplingNoise) {
     ++roll[std::size_t(bin_of(std::atan2(err(2, 1), err(2, 2)), -pi, pi, kRpyBins))];
   }
 
+  // The density on the Euler grid against the Monte Carlo moments, within kMomentZ standard
+  // errors.
+  const kinerr::SO3GridDensity grid = kinerr::density_on_grid(plan, e, {70, 35, 70});
+  Eigen::Vector3d quadrature = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 70; ++i)
+    for (int k = 0; k < 35; ++k)
+      for (int j = 0; j < 70; ++j)
+        quadrature += grid.weight[std::size_t(k)] * grid.value(i, k, j) *
+                      moments(kinerr::rotation_from_zyz({grid.alpha[std::size_t(i)],
+                                                         grid.beta[std::size_t(k)],
+                                                         grid.gamma[std::size_t(j)]}));
+  for (int c = 0; c < 3; ++c) {
+    const double mean = sum(c) / kSamples;
+    const double se = std::sqrt((sumsq(c) / kSamples - mean * mean) / kSamples);
+    std::cout << "moment " << c << ": grid " << quadrature(c) << ", Monte Carlo " << mean << " +- "
+              << se << "\n";
+    EXPECT_LE(std::abs(quadrature(c) - mean), kMomentZ * se) << "moment " << c;
+  }
+
   std::vector<double> p_angle(kAngleBins);
   for (int b = 0; b < kAngleBins; ++b)
     p_angle[std::size_t(b)] = kinerr::probability_angle_below(e, pi * (b + 1) / kAngleBins) -
@@ -95,6 +127,7 @@ TEST(So3MonteCarlo, SixJointArmMarginalsWithinSamplingNoise) {
   expect_consistent("rotation angle", chi_square(p_angle, angle));
 
   const kinerr::AxisDensity a = kinerr::axis_density(plan, e, map);
+  EXPECT_EQ(a.values, kinerr::axis_density(plan, e, map, 0, 2).values);  // thread-count invariant
   std::vector<double> p_axis(a.values.size());
   for (std::size_t c = 0; c < a.values.size(); ++c)
     p_axis[c] = a.values[c] / double(map.n_longitude * map.n_z);

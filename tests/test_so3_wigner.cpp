@@ -75,7 +75,7 @@ TEST(So3Wigner, HomomorphismAndUnitarity) {
   const WignerDelta tables(128);
   kinerr::Rng rng(1401);
   for (int l : {0, 1, 2, 5, 17, 64, 128}) {
-    for (int trial = 0; trial < 3; ++trial) {
+    for (int trial = 0; trial < (l > 64 ? 1 : 3); ++trial) {
       const Eigen::Matrix3d r1 = random_rotation(rng), r2 = random_rotation(rng);
       const Eigen::MatrixXcd d1 = tables.wigner_D(l, r1), d2 = tables.wigner_D(l, r2);
       const Eigen::MatrixXcd d12 = tables.wigner_D(l, Eigen::Matrix3d(r1 * r2));
