@@ -14,6 +14,9 @@ add_library(kinerr
   core/simd_kernels.cpp
   circle/joint_error.cpp
   circle/joint_error_families.cpp
+  so3/wigner.cpp
+  so3/spectrum.cpp
+  so3/marginals.cpp
   se2/lie.cpp
   se2/link_error_models.cpp
   se2/chain.cpp
