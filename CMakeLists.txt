@@ -55,6 +55,8 @@ find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+# URDF arms (se3/urdf.cpp); Orocos KDL is a test-only reference (tests/CMakeLists.txt).
+pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 
 include(GNUInstallDirs)
 add_subdirectory(src)

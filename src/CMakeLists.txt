@@ -14,6 +14,7 @@ add_library(kinerr
   core/simd_kernels.cpp
   circle/joint_error.cpp
   circle/joint_error_families.cpp
+  circle/line_error.cpp
   se2/chain.cpp
   se2/link_error.cpp
   se2/spectrum.cpp
@@ -26,6 +27,11 @@ add_library(kinerr
   se2/sampling.cpp
   se2/tool_frame.cpp
   se2/queries.cpp
+  se3/group.cpp
+  se3/chain.cpp
+  se3/urdf.cpp
+  se3/sampling.cpp
+  se3/gaussian.cpp
 )
 add_library(kinerr::kinerr ALIAS kinerr)
 # The Bessel kernels take square roots of positive values only: without errno, sqrt stays one
@@ -45,7 +51,7 @@ target_include_directories(kinerr
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kinerr
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE Threads::Threads)
+  PRIVATE Threads::Threads PkgConfig::URDFDOM)
 if(KINERR_IS_TOP_LEVEL)
   target_compile_options(kinerr PRIVATE ${KINERR_WARNING_OPTIONS})
 endif()

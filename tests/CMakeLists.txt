@@ -32,3 +32,11 @@ if(KINERR_INSTALL)
                    ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(install_and_consume PROPERTIES TIMEOUT 600)
 endif()
+
+# Orocos KDL (LGPL) is the independent forward-kinematics reference of the SE(3) arms; it is
+# linked into that test only, never into kinerr.
+if(TARGET test_se3_fk)
+  find_package(orocos_kdl REQUIRED)
+  target_link_libraries(test_se3_fk PRIVATE ${orocos_kdl_LIBRARIES})
+  target_include_directories(test_se3_fk PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+endif()

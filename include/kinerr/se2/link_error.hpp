@@ -23,66 +23,13 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "kinerr/circle/line_error.hpp"
+
 #include "kinerr/core/random.hpp"
 #include "kinerr/se2/group.hpp"
 #include "kinerr/se2/chain.hpp"
 
 namespace kinerr {
-
-/// Distribution of a link's length error delta = L_actual - L, in the chain's length unit.
-class LengthErrorModel {
- public:
-  virtual ~LengthErrorModel() = default;
-  virtual double pdf(double delta) const = 0;
-  virtual double cdf(double delta) const = 0;
-  /// Inverse of cdf() for u in (0, 1). @throws InvalidInput otherwise.
-  virtual double quantile(double u) const = 0;
-  virtual double sample(Rng& rng) const = 0;
-  /// [lo, hi] holding all but < 1e-18 of the probability (the support of bounded models).
-  virtual std::pair<double, double> support() const = 0;
-  /// Widest Gauss-Legendre panel (32 nodes) on which the density is resolved; infinity for a
-  /// constant density.
-  virtual double smoothness() const = 0;
-  virtual nlohmann::json describe() const = 0;
-};
-
-using LengthErrorModelPtr = std::shared_ptr<const LengthErrorModel>;
-
-/// delta ~ N(0, s^2).
-class NormalLengthError final : public LengthErrorModel {
- public:
-  /// @throws InvalidInput ("length_error.stddev") unless stddev is finite and > 0.
-  explicit NormalLengthError(double stddev);
-  double stddev() const { return stddev_; }
-  double pdf(double delta) const override;
-  double cdf(double delta) const override;
-  double quantile(double u) const override;
-  double sample(Rng& rng) const override;
-  std::pair<double, double> support() const override { return {-9.0 * stddev_, 9.0 * stddev_}; }
-  double smoothness() const override { return 3.0 * stddev_; }
-  nlohmann::json describe() const override;
-
- private:
-  double stddev_;
-};
-
-/// delta uniform on [-w/2, w/2] (a tolerance of +-w/2).
-class UniformLengthError final : public LengthErrorModel {
- public:
-  /// @throws InvalidInput ("length_error.width") unless width is finite and > 0.
-  explicit UniformLengthError(double width);
-  double width() const { return width_; }
-  double pdf(double delta) const override;
-  double cdf(double delta) const override;
-  double quantile(double u) const override;
-  double sample(Rng& rng) const override;
-  std::pair<double, double> support() const override { return {-0.5 * width_, 0.5 * width_}; }
-  double smoothness() const override;
-  nlohmann::json describe() const override;
-
- private:
-  double width_;
-};
 
 /// Measured errors of a link's end frame: samples g_s = (x, y, theta) of the actual end frame in
 /// the nominal end frame (lengths in the chain's unit, theta in rad), each of weight 1/S.

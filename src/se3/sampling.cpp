@@ -1,0 +1,347 @@
+#include "kinerr/se3/sampling.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <variant>
+#include <vector>
+
+#include "core/parallel_for.hpp"
+#include "kinerr/circle/angle.hpp"
+#include "kinerr/core/errors.hpp"
+#include "kinerr/core/parallel.hpp"
+
+namespace kinerr {
+
+namespace {
+
+constexpr std::size_t B = kSE3SampleBlock;
+
+/// A rotation taking e_z to the unit vector u (any one; the joint is symmetric about its axis).
+Eigen::Matrix3d frame_with_z(const Eigen::Vector3d& u) {
+  const Eigen::Vector3d helper =
+      std::abs(u.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d x = helper.cross(u).normalized();
+  Eigen::Matrix3d r;
+  r.col(0) = x;
+  r.col(1) = u.cross(x);
+  r.col(2) = u;
+  return r;
+}
+
+// sin and cos of x in [-pi, pi] by Taylor series of h = x/2 to degree 19/20 (first dropped terms
+// (pi/2)^21/21!, (pi/2)^22/22! < 3e-16) and the double-angle formulas; branch-free, so the
+// block loops vectorise.
+inline void sincos_poly(double x, double& s, double& c) {
+  const double h = 0.5 * x, h2 = h * h;
+  double ps = 1.0 / 121645100408832000.0;  // 1/19!
+  ps = ps * -h2 + 1.0 / 355687428096000.0;  // 1/17!
+  ps = ps * -h2 + 1.0 / 1307674368000.0;
+  ps = ps * -h2 + 1.0 / 6227020800.0;
+  ps = ps * -h2 + 1.0 / 39916800.0;
+  ps = ps * -h2 + 1.0 / 362880.0;
+  ps = ps * -h2 + 1.0 / 5040.0;
+  ps = ps * -h2 + 1.0 / 120.0;
+  ps = ps * -h2 + 1.0 / 6.0;
+  ps = ps * -h2 + 1.0;
+  const double sh = h * ps;
+  double pc = 1.0 / 2432902008176640000.0;  // 1/20!
+  pc = pc * -h2 + 1.0 / 6402373705728000.0;   // 1/18!
+  pc = pc * -h2 + 1.0 / 20922789888000.0;
+  pc = pc * -h2 + 1.0 / 87178291200.0;
+  pc = pc * -h2 + 1.0 / 479001600.0;
+  pc = pc * -h2 + 1.0 / 3628800.0;
+  pc = pc * -h2 + 1.0 / 40320.0;
+  pc = pc * -h2 + 1.0 / 720.0;
+  pc = pc * -h2 + 1.0 / 24.0;
+  pc = pc * -h2 + 0.5;
+  pc = pc * -h2 + 1.0;
+  const double ch = pc;
+  s = 2.0 * sh * ch;
+  c = ch * ch - sh * sh;
+}
+
+struct FixedOp {
+  SE3 g;
+};
+struct RevoluteOp {
+  double c0, s0;  // cos, sin of the nominal angle
+  AngleErrorModelPtr error;
+  double wrapped_normal_sd = 0.0;  // > 0: fast path for WrappedNormal
+};
+struct PrismaticOp {
+  double d0;
+  LengthErrorModelPtr error;
+};
+struct LinkOp {
+  std::shared_ptr<const SE3LinkError> error;
+};
+using Op = std::variant<FixedOp, RevoluteOp, PrismaticOp, LinkOp>;
+
+struct Block {
+  std::array<std::vector<double>, 9> r;
+  std::array<std::vector<double>, 3> t;
+  std::vector<double> e, ce, se;
+  Block() {
+    for (auto& v : r) v.resize(B);
+    for (auto& v : t) v.resize(B);
+    e.resize(B);
+    ce.resize(B);
+    se.resize(B);
+  }
+};
+
+}  // namespace
+
+struct SE3SamplingPlan::Impl {
+  std::vector<Op> ops;  // ops[0] is a FixedOp (the pose every sample starts from)
+};
+
+SE3 SE3PoseBlock::pose(std::size_t i) const {
+  Eigen::Matrix3d rot;
+  rot << r[0][i], r[1][i], r[2][i], r[3][i], r[4][i], r[5][i], r[6][i], r[7][i], r[8][i];
+  return {rot, Eigen::Vector3d(t[0][i], t[1][i], t[2][i])};
+}
+
+SE3SamplingPlan::SE3SamplingPlan(const SE3Chain& chain) {
+  chain.validate();
+  auto impl = std::make_unique<Impl>();
+  SE3 pending = chain.base;
+  for (const SE3Joint& j : chain.joints) {
+    // exp(S^ v) = A Z(v) A^{-1} with Z a rotation about / translation along z.
+    SE3 a;
+    const double value = j.offset + j.q;
+    if (j.type == SE3JointType::revolute) {
+      const Eigen::Vector3d w = j.screw.tail<3>().normalized();
+      const Eigen::Vector3d point = w.cross(j.screw.head<3>());  // rho = p x w, p . w = 0
+      const double pitch = w.dot(j.screw.head<3>());
+      if (std::abs(pitch) > 1e-12)
+        throw InvalidInput("joint '" + j.name + "'.axis", "a revolute screw has no pitch");
+      a = SE3(frame_with_z(w), point);
+      impl->ops.push_back(FixedOp{pending * j.before * a});
+      double sv, cv;
+      const double wrapped = wrap_angle(value);
+      sincos_poly(wrapped, sv, cv);
+      RevoluteOp op{cv, sv, j.angle_error, 0.0};
+      if (const auto* wn = dynamic_cast<const WrappedNormal*>(j.angle_error.get()))
+        op.wrapped_normal_sd = wn->stddev();
+      impl->ops.push_back(op);
+    } else {
+      a = SE3(frame_with_z(j.screw.head<3>().normalized()), Eigen::Vector3d::Zero());
+      impl->ops.push_back(FixedOp{pending * j.before * a});
+      impl->ops.push_back(PrismaticOp{value, j.length_error});
+    }
+    pending = a.inverse() * j.after;
+    if (j.link_error) {
+      impl->ops.push_back(FixedOp{pending});
+      impl->ops.push_back(LinkOp{j.link_error});
+      pending = SE3::identity();
+    }
+  }
+  impl->ops.push_back(FixedOp{pending * chain.tool});
+  // Merge consecutive fixed transforms.
+  std::vector<Op> merged;
+  for (Op& op : impl->ops) {
+    if (!merged.empty() && std::holds_alternative<FixedOp>(op) &&
+        std::holds_alternative<FixedOp>(merged.back()))
+      std::get<FixedOp>(merged.back()).g = std::get<FixedOp>(merged.back()).g *
+                                           std::get<FixedOp>(op).g;
+    else
+      merged.push_back(std::move(op));
+  }
+  if (merged.empty() || !std::holds_alternative<FixedOp>(merged.front()))
+    merged.insert(merged.begin(), FixedOp{SE3::identity()});
+  impl->ops = std::move(merged);
+  impl_ = std::move(impl);
+}
+
+SE3SamplingPlan::~SE3SamplingPlan() = default;
+
+namespace {
+
+void run_block(const std::vector<Op>& ops, Rng& rng, std::size_t n, Block& w) {
+  double* __restrict r0 = w.r[0].data();
+  double* __restrict r1 = w.r[1].data();
+  double* __restrict r2 = w.r[2].data();
+  double* __restrict r3 = w.r[3].data();
+  double* __restrict r4 = w.r[4].data();
+  double* __restrict r5 = w.r[5].data();
+  double* __restrict r6 = w.r[6].data();
+  double* __restrict r7 = w.r[7].data();
+  double* __restrict r8 = w.r[8].data();
+  double* __restrict t0 = w.t[0].data();
+  double* __restrict t1 = w.t[1].data();
+  double* __restrict t2 = w.t[2].data();
+  double* __restrict e = w.e.data();
+  double* __restrict ce = w.ce.data();
+  double* __restrict se = w.se.data();
+  {
+    const SE3& g = std::get<FixedOp>(ops.front()).g;
+    const Eigen::Matrix3d& m = g.rotation();
+    for (std::size_t i = 0; i < n; ++i) {
+      r0[i] = m(0, 0), r1[i] = m(0, 1), r2[i] = m(0, 2);
+      r3[i] = m(1, 0), r4[i] = m(1, 1), r5[i] = m(1, 2);
+      r6[i] = m(2, 0), r7[i] = m(2, 1), r8[i] = m(2, 2);
+      t0[i] = g.translation().x(), t1[i] = g.translation().y(), t2[i] = g.translation().z();
+    }
+  }
+  for (std::size_t k = 1; k < ops.size(); ++k) {
+    const Op& op = ops[k];
+    if (const auto* f = std::get_if<FixedOp>(&op)) {
+      const Eigen::Matrix3d& m = f->g.rotation();
+      const Eigen::Vector3d& p = f->g.translation();
+      const double m00 = m(0, 0), m01 = m(0, 1), m02 = m(0, 2), m10 = m(1, 0), m11 = m(1, 1),
+                   m12 = m(1, 2), m20 = m(2, 0), m21 = m(2, 1), m22 = m(2, 2);
+      const double px = p.x(), py = p.y(), pz = p.z();
+      for (std::size_t i = 0; i < n; ++i) {
+        const double a0 = r0[i], a1 = r1[i], a2 = r2[i];
+        const double b0 = r3[i], b1 = r4[i], b2 = r5[i];
+        const double c0 = r6[i], c1 = r7[i], c2 = r8[i];
+        t0[i] += a0 * px + a1 * py + a2 * pz;
+        t1[i] += b0 * px + b1 * py + b2 * pz;
+        t2[i] += c0 * px + c1 * py + c2 * pz;
+        r0[i] = a0 * m00 + a1 * m10 + a2 * m20;
+        r1[i] = a0 * m01 + a1 * m11 + a2 * m21;
+        r2[i] = a0 * m02 + a1 * m12 + a2 * m22;
+        r3[i] = b0 * m00 + b1 * m10 + b2 * m20;
+        r4[i] = b0 * m01 + b1 * m11 + b2 * m21;
+        r5[i] = b0 * m02 + b1 * m12 + b2 * m22;
+        r6[i] = c0 * m00 + c1 * m10 + c2 * m20;
+        r7[i] = c0 * m01 + c1 * m11 + c2 * m21;
+        r8[i] = c0 * m02 + c1 * m12 + c2 * m22;
+      }
+    } else if (const auto* rv = std::get_if<RevoluteOp>(&op)) {
+      if (rv->wrapped_normal_sd > 0.0) {
+        const double sd = rv->wrapped_normal_sd;
+        for (std::size_t i = 0; i < n; ++i) e[i] = wrap_angle(sd * rng.normal());
+      } else if (rv->error) {
+        for (std::size_t i = 0; i < n; ++i) e[i] = rv->error->sample(rng);
+      } else {
+        std::fill(e, e + n, 0.0);
+      }
+      for (std::size_t i = 0; i < n; ++i) sincos_poly(e[i], se[i], ce[i]);
+      const double cn = rv->c0, sn = rv->s0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double c = cn * ce[i] - sn * se[i], s = sn * ce[i] + cn * se[i];
+        const double a0 = r0[i], a1 = r1[i], b0 = r3[i], b1 = r4[i], c0 = r6[i], c1 = r7[i];
+        r0[i] = c * a0 + s * a1, r1[i] = c * a1 - s * a0;
+        r3[i] = c * b0 + s * b1, r4[i] = c * b1 - s * b0;
+        r6[i] = c * c0 + s * c1, r7[i] = c * c1 - s * c0;
+      }
+    } else if (const auto* pr = std::get_if<PrismaticOp>(&op)) {
+      for (std::size_t i = 0; i < n; ++i) e[i] = pr->d0 + (pr->error ? pr->error->sample(rng) : 0.0);
+      for (std::size_t i = 0; i < n; ++i) {
+        t0[i] += e[i] * r2[i];
+        t1[i] += e[i] * r5[i];
+        t2[i] += e[i] * r8[i];
+      }
+    } else {
+      const SE3LinkError& link = *std::get<LinkOp>(op).error;
+      for (std::size_t i = 0; i < n; ++i) {
+        const SE3 g = link.sample(rng);
+        Eigen::Matrix3d a;
+        a << r0[i], r1[i], r2[i], r3[i], r4[i], r5[i], r6[i], r7[i], r8[i];
+        const Eigen::Vector3d dt = a * g.translation();
+        t0[i] += dt.x(), t1[i] += dt.y(), t2[i] += dt.z();
+        const Eigen::Matrix3d b = a * g.rotation();
+        r0[i] = b(0, 0), r1[i] = b(0, 1), r2[i] = b(0, 2);
+        r3[i] = b(1, 0), r4[i] = b(1, 1), r5[i] = b(1, 2);
+        r6[i] = b(2, 0), r7[i] = b(2, 1), r8[i] = b(2, 2);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void SE3SamplingPlan::sample(const SE3SamplingOptions& options,
+                             const std::function<void(const SE3PoseBlock&)>& visit) const {
+  if (options.samples == 0) throw InvalidInput("samples", "must be >= 1");
+  const int threads = resolve_threads(options.threads);
+  const std::size_t blocks = block_count(options.samples);
+  const std::size_t workers = static_cast<std::size_t>(std::max(threads, 1));
+  std::vector<Block> work(std::min(workers, blocks));
+  // Blocks are handed out in chunks of one per worker slot, so each slot owns its work arrays.
+  const std::size_t slots = work.size();
+  detail::parallel_for(slots, threads, [&](std::size_t slot) {
+    Block& w = work[slot];
+    for (std::size_t b = slot; b < blocks; b += slots) {
+      Rng rng = Rng::stream(options.seed, b);
+      const std::size_t first = b * B;
+      const std::size_t n = std::min(B, options.samples - first);
+      run_block(impl_->ops, rng, n, w);
+      SE3PoseBlock view;
+      view.first = first;
+      view.count = n;
+      for (int i = 0; i < 9; ++i) view.r[i] = w.r[i].data();
+      for (int i = 0; i < 3; ++i) view.t[i] = w.t[i].data();
+      visit(view);
+    }
+  });
+}
+
+SE3MonteCarloSummary monte_carlo_summary(const SE3Chain& chain,
+                                         const SE3SamplingOptions& options) {
+  const SE3SamplingPlan plan(chain);
+  SE3MonteCarloSummary out;
+  out.samples = options.samples;
+  out.nominal = chain.nominal();
+  const SE3 nominal_inverse = out.nominal.inverse();
+  // Pilot centre from block 0 (the same draws as in the main pass), so that the raw moments
+  // below are taken about a point within ~sd/45 of the mean.
+  Vector6d centre_xi = Vector6d::Zero();
+  Eigen::Vector3d centre_t = Eigen::Vector3d::Zero();
+  {
+    SE3SamplingOptions pilot = options;
+    pilot.samples = std::min(options.samples, B);
+    pilot.threads = 1;
+    plan.sample(pilot, [&](const SE3PoseBlock& b) {
+      for (std::size_t i = 0; i < b.count; ++i) {
+        const SE3 g = b.pose(i);
+        centre_xi += se3_log(g * nominal_inverse);
+        centre_t += g.translation();
+      }
+      centre_xi /= static_cast<double>(b.count);
+      centre_t /= static_cast<double>(b.count);
+    });
+  }
+  struct Sums {
+    Vector6d s1 = Vector6d::Zero();
+    Matrix6d s2 = Matrix6d::Zero(), s4 = Matrix6d::Zero();
+    Eigen::Vector3d t1 = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d t2 = Eigen::Matrix3d::Zero();
+  };
+  std::vector<Sums> sums(SE3SamplingPlan::block_count(options.samples));
+  plan.sample(options, [&](const SE3PoseBlock& b) {
+    Sums& s = sums[b.first / B];
+    for (std::size_t i = 0; i < b.count; ++i) {
+      const SE3 g = b.pose(i);
+      const Vector6d d = se3_log(g * nominal_inverse) - centre_xi;
+      const Matrix6d dd = d * d.transpose();
+      s.s1 += d;
+      s.s2 += dd;
+      s.s4 += dd.cwiseProduct(dd);
+      const Eigen::Vector3d dt = g.translation() - centre_t;
+      s.t1 += dt;
+      s.t2 += dt * dt.transpose();
+    }
+  });
+  Sums total;
+  for (const Sums& s : sums) {
+    total.s1 += s.s1, total.s2 += s.s2, total.s4 += s.s4, total.t1 += s.t1, total.t2 += s.t2;
+  }
+  const double n = static_cast<double>(options.samples);
+  const Vector6d m = total.s1 / n;
+  out.xi_mean = centre_xi + m;
+  out.xi_covariance = total.s2 / n - m * m.transpose();
+  const Matrix6d second = total.s2 / n;
+  out.xi_covariance_se =
+      ((total.s4 / n - second.cwiseProduct(second)).cwiseMax(0.0) / n).cwiseSqrt();
+  const Eigen::Vector3d mt = total.t1 / n;
+  out.position_mean = centre_t + mt;
+  out.position_covariance = total.t2 / n - mt * mt.transpose();
+  return out;
+}
+
+}  // namespace kinerr
