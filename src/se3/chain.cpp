@@ -128,9 +128,7 @@ nlohmann::json SE3LinkError::describe() const {
 // ---------------------------------------------------------------------------------------------
 // Joints and chains
 
-SE3 SE3Joint::transform(double value) const {
-  return before * se3_exp(screw * value) * after;
-}
+SE3 SE3Joint::transform(double value) const { return before * se3_exp(screw * value) * after; }
 
 void SE3Chain::validate() const {
   if (!finite(base)) throw InvalidInput("base", "must be finite");
@@ -163,8 +161,8 @@ void SE3Chain::validate() const {
 
 SE3 SE3Chain::forward(std::span<const double> q) const {
   if (q.size() != joints.size())
-    throw InvalidInput("q", "needs " + std::to_string(joints.size()) + " values, got " +
-                                std::to_string(q.size()));
+    throw InvalidInput(
+        "q", "needs " + std::to_string(joints.size()) + " values, got " + std::to_string(q.size()));
   SE3 t = base;
   for (std::size_t k = 0; k < joints.size(); ++k)
     t = t * joints[k].transform(joints[k].offset + q[k]);
@@ -181,8 +179,8 @@ SE3 SE3Chain::nominal() const { return forward(nominal_q()); }
 
 void SE3Chain::set_q(std::span<const double> q) {
   if (q.size() != joints.size())
-    throw InvalidInput("q", "needs " + std::to_string(joints.size()) + " values, got " +
-                                std::to_string(q.size()));
+    throw InvalidInput(
+        "q", "needs " + std::to_string(joints.size()) + " values, got " + std::to_string(q.size()));
   for (std::size_t k = 0; k < q.size(); ++k) {
     if (!std::isfinite(q[k])) throw InvalidInput("q[" + std::to_string(k) + "]", "not finite");
     joints[k].q = q[k];
@@ -192,8 +190,8 @@ void SE3Chain::set_q(std::span<const double> q) {
 nlohmann::json SE3Chain::describe() const {
   nlohmann::json js = nlohmann::json::array();
   for (const SE3Joint& j : joints) {
-    nlohmann::json d{{"name", j.name}, {"type", to_string(j.type)}, {"q", j.q},
-                     {"offset", j.offset}};
+    nlohmann::json d{
+        {"name", j.name}, {"type", to_string(j.type)}, {"q", j.q}, {"offset", j.offset}};
     if (j.angle_error) d["joint_error"] = j.angle_error->describe();
     if (j.length_error) d["joint_error"] = j.length_error->describe();
     if (j.link_error) d["link_error"] = j.link_error->describe();
@@ -251,8 +249,9 @@ SE3Chain poe_chain(std::span<const Vector6d> screws, const SE3& home,
       j.type = SE3JointType::prismatic;
       j.screw = screws[k] / v;
     } else {
-      throw InvalidInput(field, "must be a unit rotation screw (|w| = 1) or a unit translation "
-                                "(w = 0, |v| = 1)");
+      throw InvalidInput(field,
+                         "must be a unit rotation screw (|w| = 1) or a unit translation "
+                         "(w = 0, |v| = 1)");
     }
     chain.joints.push_back(std::move(j));
   }

@@ -74,9 +74,12 @@ const std::vector<Matrix6d>& basis_ad() {
 
 const char* to_string(SE3GaussianOrder order) {
   switch (order) {
-    case SE3GaussianOrder::first: return "first";
-    case SE3GaussianOrder::second: return "second";
-    case SE3GaussianOrder::fourth: return "fourth";
+    case SE3GaussianOrder::first:
+      return "first";
+    case SE3GaussianOrder::second:
+      return "second";
+    case SE3GaussianOrder::fourth:
+      return "fourth";
   }
   return "?";
 }
@@ -99,8 +102,8 @@ SE3Gaussian compose(const SE3Gaussian& a, const SE3Gaussian& b, SE3GaussianOrder
         }
         if (s2(i, j) != 0.0) b2 += s2(i, j) * e[i] * e[j];
       }
-    out.covariance += 0.25 * c + (a2 * s2 + s2 * a2.transpose() + b2 * s1 + s1 * b2.transpose()) /
-                                     12.0;
+    out.covariance +=
+        0.25 * c + (a2 * s2 + s2 * a2.transpose() + b2 * s1 + s1 * b2.transpose()) / 12.0;
   } else if (order == SE3GaussianOrder::fourth) {
     const Matrix6d a1 = bb6(s1), a2 = bb6(s2);
     const Eigen::Matrix3d p_rr = s1.topLeftCorner<3, 3>(), p_rf = s1.topRightCorner<3, 3>(),
@@ -108,8 +111,8 @@ SE3Gaussian compose(const SE3Gaussian& a, const SE3Gaussian& b, SE3GaussianOrder
     const Eigen::Matrix3d q_rr = s2.topLeftCorner<3, 3>(), q_rf = s2.topRightCorner<3, 3>(),
                           q_ff = s2.bottomRightCorner<3, 3>();
     Matrix6d bm;
-    bm.topLeftCorner<3, 3>() = bb(p_ff, q_rr) + bb(p_rf.transpose(), q_rf) +
-                               bb(p_rf, q_rf.transpose()) + bb(p_rr, q_ff);
+    bm.topLeftCorner<3, 3>() =
+        bb(p_ff, q_rr) + bb(p_rf.transpose(), q_rf) + bb(p_rf, q_rf.transpose()) + bb(p_rr, q_ff);
     bm.topRightCorner<3, 3>() = bb(p_ff, q_rf.transpose()) + bb(p_rf.transpose(), q_ff);
     bm.bottomLeftCorner<3, 3>() = bm.topRightCorner<3, 3>().transpose();
     bm.bottomRightCorner<3, 3>() = bb(p_ff, q_ff);
@@ -156,8 +159,8 @@ std::vector<SE3Gaussian> gaussian_factors(const SE3Chain& chain) {
     const Vector6d s = se3_adjoint(j.before) * j.screw;
     g.covariance = m.variance * s * s.transpose();
     out.push_back(g);
-    if (j.link_error) out.push_back({se3_exp(j.link_error->xi_mean()),
-                                     j.link_error->xi_covariance()});
+    if (j.link_error)
+      out.push_back({se3_exp(j.link_error->xi_mean()), j.link_error->xi_covariance()});
   }
   out.push_back({chain.tool, Matrix6d::Zero()});
   return out;

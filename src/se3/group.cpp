@@ -53,8 +53,8 @@ Eigen::Vector3d so3_log(const Eigen::Matrix3d& rotation) {
   if (cos_a > -0.5) return (a / sin_a) * w;
   // Near pi: the symmetric part (R + R^T)/2 = cos a I + (1 - cos a) u u^T gives the axis u; the
   // skew part gives its sign.
-  const Eigen::Matrix3d s = 0.5 * (rotation + rotation.transpose()) -
-                            cos_a * Eigen::Matrix3d::Identity();
+  const Eigen::Matrix3d s =
+      0.5 * (rotation + rotation.transpose()) - cos_a * Eigen::Matrix3d::Identity();
   int k = 0;
   s.diagonal().maxCoeff(&k);
   Eigen::Vector3d u = s.col(k) / std::sqrt(std::max(s(k, k), 1e-300));

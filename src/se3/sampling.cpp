@@ -35,7 +35,7 @@ Eigen::Matrix3d frame_with_z(const Eigen::Vector3d& u) {
 // block loops vectorise.
 inline void sincos_poly(double x, double& s, double& c) {
   const double h = 0.5 * x, h2 = h * h;
-  double ps = 1.0 / 121645100408832000.0;  // 1/19!
+  double ps = 1.0 / 121645100408832000.0;   // 1/19!
   ps = ps * -h2 + 1.0 / 355687428096000.0;  // 1/17!
   ps = ps * -h2 + 1.0 / 1307674368000.0;
   ps = ps * -h2 + 1.0 / 6227020800.0;
@@ -46,8 +46,8 @@ inline void sincos_poly(double x, double& s, double& c) {
   ps = ps * -h2 + 1.0 / 6.0;
   ps = ps * -h2 + 1.0;
   const double sh = h * ps;
-  double pc = 1.0 / 2432902008176640000.0;  // 1/20!
-  pc = pc * -h2 + 1.0 / 6402373705728000.0;   // 1/18!
+  double pc = 1.0 / 2432902008176640000.0;   // 1/20!
+  pc = pc * -h2 + 1.0 / 6402373705728000.0;  // 1/18!
   pc = pc * -h2 + 1.0 / 20922789888000.0;
   pc = pc * -h2 + 1.0 / 87178291200.0;
   pc = pc * -h2 + 1.0 / 479001600.0;
@@ -145,8 +145,8 @@ SE3SamplingPlan::SE3SamplingPlan(const SE3Chain& chain) {
   for (Op& op : impl->ops) {
     if (!merged.empty() && std::holds_alternative<FixedOp>(op) &&
         std::holds_alternative<FixedOp>(merged.back()))
-      std::get<FixedOp>(merged.back()).g = std::get<FixedOp>(merged.back()).g *
-                                           std::get<FixedOp>(op).g;
+      std::get<FixedOp>(merged.back()).g =
+          std::get<FixedOp>(merged.back()).g * std::get<FixedOp>(op).g;
     else
       merged.push_back(std::move(op));
   }
@@ -230,7 +230,8 @@ void run_block(const std::vector<Op>& ops, Rng& rng, std::size_t n, Block& w) {
         r6[i] = c * c0 + s * c1, r7[i] = c * c1 - s * c0;
       }
     } else if (const auto* pr = std::get_if<PrismaticOp>(&op)) {
-      for (std::size_t i = 0; i < n; ++i) e[i] = pr->d0 + (pr->error ? pr->error->sample(rng) : 0.0);
+      for (std::size_t i = 0; i < n; ++i)
+        e[i] = pr->d0 + (pr->error ? pr->error->sample(rng) : 0.0);
       for (std::size_t i = 0; i < n; ++i) {
         t0[i] += e[i] * r2[i];
         t1[i] += e[i] * r5[i];
@@ -281,8 +282,7 @@ void SE3SamplingPlan::sample(const SE3SamplingOptions& options,
   });
 }
 
-SE3MonteCarloSummary monte_carlo_summary(const SE3Chain& chain,
-                                         const SE3SamplingOptions& options) {
+SE3MonteCarloSummary monte_carlo_summary(const SE3Chain& chain, const SE3SamplingOptions& options) {
   const SE3SamplingPlan plan(chain);
   SE3MonteCarloSummary out;
   out.samples = options.samples;

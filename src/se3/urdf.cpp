@@ -4,8 +4,8 @@
 #include <sstream>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <urdf_parser/urdf_parser.h>
+#include <Eigen/Geometry>
 
 #include "kinerr/core/errors.hpp"
 

@@ -67,12 +67,12 @@ struct SE3Joint {
   SE3 before;
   Vector6d screw = (Vector6d() << 0, 0, 0, 0, 0, 1).finished();
   SE3 after;
-  double offset = 0.0;  ///< added to q (rad or length unit)
-  double q = 0.0;       ///< nominal joint position
+  double offset = 0.0;                                      ///< added to q (rad or length unit)
+  double q = 0.0;                                           ///< nominal joint position
   double lower = -std::numeric_limits<double>::infinity();  ///< joint limits (read, reported)
   double upper = std::numeric_limits<double>::infinity();
-  AngleErrorModelPtr angle_error;    ///< revolute only; null: exact
-  LengthErrorModelPtr length_error;  ///< prismatic only; null: exact
+  AngleErrorModelPtr angle_error;                  ///< revolute only; null: exact
+  LengthErrorModelPtr length_error;                ///< prismatic only; null: exact
   std::shared_ptr<const SE3LinkError> link_error;  ///< null: exact link
 
   /// before * exp(S^ value) * after (no link error).

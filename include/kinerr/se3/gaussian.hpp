@@ -43,8 +43,8 @@ ErrorMoments error_moments(const LengthErrorModel& model);
 
 /// The factors of the chain as Gaussians, base first: base (exact); per joint
 /// before exp(S^ (v + mean e)) after with Sigma = var(e) s s^T, s = Ad(before) S; a link error
-/// exp(m + delta) as mean exp(m^) with left covariance Sigma_link (exact for m = 0; an O(|m| |delta|)
-/// approximation otherwise); tool (exact).
+/// exp(m + delta) as mean exp(m^) with left covariance Sigma_link (exact for m = 0; an O(|m|
+/// |delta|) approximation otherwise); tool (exact).
 std::vector<SE3Gaussian> gaussian_factors(const SE3Chain& chain);
 
 /// The end pose: gaussian_factors() composed base to tip.
