@@ -8,6 +8,8 @@
 //   - ad(xi) = [[phi^, rho^], [0, phi^]] (Barfoot's curly hat), [xi^, eta^] = (ad(xi) eta)^;
 //   - a random pose with a Gaussian error is perturbed on the LEFT: T = exp(xi^) T_mean.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <Eigen/LU>
 
 namespace kinerr {
 

@@ -1,0 +1,105 @@
+// SE(3) Gaussian propagation: the Wang-Chirikjian basis sums and the Barfoot-Furgale closed form
+// (two independent transcriptions of the same fourth-order expectation) agree to rounding; a
+// single joint is exact at every order; and on the UR5 the covariances are compared with Monte
+// Carlo over a sweep of joint error sizes (tolerances from the MC standard errors).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <numbers>
+#include <vector>
+
+#include "kinerr/circle/joint_error.hpp"
+#include "kinerr/core/random.hpp"
+#include "kinerr/se3/gaussian.hpp"
+#include "kinerr/se3/sampling.hpp"
+
+namespace kinerr {
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+SE3Chain ur5(double sd) {
+  const double a[] = {0, -0.425, -0.39225, 0, 0, 0};
+  const double d[] = {0.089159, 0, 0, 0.10915, 0.09465, 0.0823};
+  const double alpha[] = {pi / 2, 0, 0, pi / 2, -pi / 2, 0};
+  std::vector<DHRow> rows;
+  for (int k = 0; k < 6; ++k)
+    rows.push_back({a[k], alpha[k], d[k], 0.0, SE3JointType::revolute, ""});
+  SE3Chain chain = dh_chain(rows, DHConvention::standard);
+  chain.set_q(std::vector<double>{0.3, -1.2, 1.4, -0.8, 1.1, 0.4});
+  for (auto& j : chain.joints)
+    j.angle_error = std::make_shared<WrappedNormal>(WrappedNormal::standard(sd));
+  return chain;
+}
+
+Matrix6d random_spd(Rng& rng, double scale) {
+  Matrix6d a;
+  for (int i = 0; i < 36; ++i) a.data()[i] = rng.normal();
+  return scale * a * a.transpose();
+}
+
+TEST(SE3Gaussian, WangChirikjianEqualsBarfootFurgale) {
+  Rng rng(7);
+  for (int trial = 0; trial < 20; ++trial) {
+    Vector6d x;
+    for (int i = 0; i < 6; ++i) x[i] = rng.normal();
+    const SE3Gaussian a{se3_exp(x), random_spd(rng, 0.01)};
+    const SE3Gaussian b{se3_exp(-0.5 * x), random_spd(rng, 0.01)};
+    const Matrix6d wc = compose(a, b, SE3GaussianOrder::second).covariance;
+    const Matrix6d bf = compose(a, b, SE3GaussianOrder::fourth).covariance;
+    const Matrix6d first = compose(a, b, SE3GaussianOrder::first).covariance;
+    EXPECT_LT((wc - bf).norm(), 1e-13 * wc.norm()) << "trial " << trial;
+    EXPECT_GT((wc - first).norm(), 1e-4 * wc.norm());  // the correction is not empty
+  }
+}
+
+TEST(SE3Gaussian, OneJointIsExactAtEveryOrder) {
+  std::vector<DHRow> rows(1);
+  rows[0].a = 0.4;
+  rows[0].alpha = 0.7;
+  SE3Chain chain = dh_chain(rows, DHConvention::standard);
+  chain.base = se3_exp((Vector6d() << 0.1, 0.0, 0.2, 0.3, 0.1, -0.2).finished());
+  chain.joints[0].angle_error = std::make_shared<WrappedNormal>(WrappedNormal::standard(0.05));
+  // exp(xi) = base exp(e z) base^{-1}: xi = e Ad(base) z exactly.
+  const Vector6d s = se3_adjoint(chain.base) * (Vector6d() << 0, 0, 0, 0, 0, 1).finished();
+  const Matrix6d expected = 0.0025 * s * s.transpose();
+  for (auto order : {SE3GaussianOrder::first, SE3GaussianOrder::second, SE3GaussianOrder::fourth})
+    EXPECT_LT((propagate_gaussian(chain, order).covariance - expected).norm(), 1e-15);
+}
+
+struct SweepRow {
+  double sd;
+  double mc_norm;
+  double error[3];  // ||Sigma_order - M||_F / ||M||_F, M the MC second moment about nominal
+  double noise;     // the same metric's MC noise level, ||SE||_F / ||M||_F
+};
+
+SweepRow sweep_row(double sd, std::size_t n) {
+  const SE3Chain chain = ur5(sd);
+  const auto mc = monte_carlo_summary(chain, {n, 2024, 2});
+  const Matrix6d m = mc.xi_covariance + mc.xi_mean * mc.xi_mean.transpose();
+  SweepRow row{sd, m.norm(), {}, mc.xi_covariance_se.norm() / m.norm()};
+  int k = 0;
+  for (auto order : {SE3GaussianOrder::first, SE3GaussianOrder::second, SE3GaussianOrder::fourth})
+    row.error[k++] = (propagate_gaussian(chain, order).covariance - m).norm() / m.norm();
+  return row;
+}
+
+// The sweep of docs/accuracy.md ("SE(3) Gaussians"), at fewer samples. Small errors: every order
+// within 3x the MC noise (a Frobenius norm over 36 entries: its noise is the norm of the SEs);
+// large ones: the fourth-order correction is closer to MC than first order.
+TEST(SE3Gaussian, SweepAgainstMonteCarlo) {
+  std::printf("sd_rad  first  second  fourth  mc_noise\n");
+  for (double sd : {0.0003, 0.003, 0.03, 0.1, 0.2, 0.35}) {
+    const SweepRow r = sweep_row(sd, 200000);
+    std::printf("%.4f  %.2e  %.2e  %.2e  %.2e\n", sd, r.error[0], r.error[1], r.error[2], r.noise);
+    if (sd <= 0.003)
+      for (double e : r.error) EXPECT_LT(e, 3.0 * r.noise) << "sd " << sd;
+    if (sd >= 0.1) EXPECT_LT(r.error[2], r.error[0]) << "sd " << sd;
+  }
+}
+
+}  // namespace
+}  // namespace kinerr
