@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <variant>
 #include <vector>
@@ -62,6 +63,128 @@ inline void sincos_poly(double x, double& s, double& c) {
   c = ch * ch - sh * sh;
 }
 
+// Function multi-versioning as in core/simd_kernels.cpp: the block kernels below are compiled
+// for AVX-512, AVX2 and the baseline, picked at load time; results are identical on all three
+// (no FMA contraction differences matter at the tolerances of any test: see the no-error test).
+#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && \
+    !defined(KINERR_NO_MULTIVERSIONING)
+#define KINERR_SE3_MULTIVERSION \
+  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define KINERR_SE3_MULTIVERSION
+#endif
+
+/// log(x) for finite x > 0 (normal numbers): x = m 2^k with m in [sqrt(1/2), sqrt(2)),
+/// log m = 2 atanh(s), s = (m - 1) / (m + 1), |s| <= 0.1716, series to s^21 (first dropped term
+/// < 1e-17). Integer bit operations only, so the loops vectorise.
+inline double log_poly(double x) {
+  std::uint64_t bits;
+  std::memcpy(&bits, &x, 8);
+  std::uint64_t biased = bits >> 52;
+  std::uint64_t mant = (bits & 0x000FFFFFFFFFFFFFULL) | 0x3FF0000000000000ULL;
+  double m;
+  std::memcpy(&m, &mant, 8);
+  const bool big = m > std::numbers::sqrt2;
+  m = big ? 0.5 * m : m;
+  biased += big ? 1 : 0;
+  // biased as a double without an int-to-double conversion: 2^52 + biased, minus 2^52.
+  const std::uint64_t magic = 0x4330000000000000ULL | biased;
+  double k;
+  std::memcpy(&k, &magic, 8);
+  k = k - 4503599627370496.0 - 1023.0;
+  const double t = (m - 1.0) / (m + 1.0), t2 = t * t;
+  double p = 1.0 / 21.0;
+  p = p * t2 + 1.0 / 19.0;
+  p = p * t2 + 1.0 / 17.0;
+  p = p * t2 + 1.0 / 15.0;
+  p = p * t2 + 1.0 / 13.0;
+  p = p * t2 + 1.0 / 11.0;
+  p = p * t2 + 1.0 / 9.0;
+  p = p * t2 + 1.0 / 7.0;
+  p = p * t2 + 1.0 / 5.0;
+  p = p * t2 + 1.0 / 3.0;
+  p = p * t2 + 1.0;
+  return k * std::numbers::ln2 + 2.0 * t * p;
+}
+
+/// 2h standard normals by Box-Muller from 2h raw 64-bit words: u1 = (w >> 11 + 0.5) 2^-53 in
+/// (0, 1), built from bits (the top 52 bits as a mantissa in [1, 2), minus 1, plus 2^-53, so never
+/// 0); z[i] = r cos(a), z[h + i] = r sin(a), r = sqrt(-2 log u1), a = 2 pi (u2 - 1/2).
+KINERR_SE3_MULTIVERSION
+void box_muller_block(const std::uint64_t* __restrict words, double* __restrict z, std::size_t h) {
+#pragma omp simd
+  for (std::size_t i = 0; i < h; ++i) {
+    const std::uint64_t b1 = (words[2 * i] >> 12) | 0x3FF0000000000000ULL;
+    const std::uint64_t b2 = (words[2 * i + 1] >> 12) | 0x3FF0000000000000ULL;
+    double u1, u2;
+    std::memcpy(&u1, &b1, 8);
+    std::memcpy(&u2, &b2, 8);
+    u1 = (u1 - 1.0) + 0x1.0p-53;
+    u2 = u2 - 1.5;
+    const double r = std::sqrt(-2.0 * log_poly(u1));
+    double s, c;
+    sincos_poly(2.0 * std::numbers::pi * u2, s, c);
+    z[i] = r * c;
+    z[h + i] = r * s;
+  }
+}
+
+/// R <- R Rz(theta), theta = nominal + e: cos/sin by the addition formulas from those of e.
+KINERR_SE3_MULTIVERSION
+void rotate_z_block(double* __restrict r0, double* __restrict r1, double* __restrict r3,
+                    double* __restrict r4, double* __restrict r6, double* __restrict r7,
+                    const double* __restrict e, double cn, double sn, std::size_t n) {
+#pragma omp simd
+  for (std::size_t i = 0; i < n; ++i) {
+    double se, ce;
+    sincos_poly(e[i], se, ce);
+    const double c = cn * ce - sn * se, s = sn * ce + cn * se;
+    const double a0 = r0[i], a1 = r1[i], b0 = r3[i], b1 = r4[i], c0 = r6[i], c1 = r7[i];
+    r0[i] = c * a0 + s * a1, r1[i] = c * a1 - s * a0;
+    r3[i] = c * b0 + s * b1, r4[i] = c * b1 - s * b0;
+    r6[i] = c * c0 + s * c1, r7[i] = c * c1 - s * c0;
+  }
+}
+
+/// (R, t) <- (R, t) (M, p) for every sample.
+KINERR_SE3_MULTIVERSION
+void fixed_block(double* const* __restrict rr, double* const* __restrict tt, const double* m,
+                 const double* p, std::size_t n) {
+  double* __restrict r0 = rr[0];
+  double* __restrict r1 = rr[1];
+  double* __restrict r2 = rr[2];
+  double* __restrict r3 = rr[3];
+  double* __restrict r4 = rr[4];
+  double* __restrict r5 = rr[5];
+  double* __restrict r6 = rr[6];
+  double* __restrict r7 = rr[7];
+  double* __restrict r8 = rr[8];
+  double* __restrict t0 = tt[0];
+  double* __restrict t1 = tt[1];
+  double* __restrict t2 = tt[2];
+  const double m00 = m[0], m01 = m[1], m02 = m[2], m10 = m[3], m11 = m[4], m12 = m[5], m20 = m[6],
+               m21 = m[7], m22 = m[8];
+  const double px = p[0], py = p[1], pz = p[2];
+#pragma omp simd
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a0 = r0[i], a1 = r1[i], a2 = r2[i];
+    const double b0 = r3[i], b1 = r4[i], b2 = r5[i];
+    const double c0 = r6[i], c1 = r7[i], c2 = r8[i];
+    t0[i] += a0 * px + a1 * py + a2 * pz;
+    t1[i] += b0 * px + b1 * py + b2 * pz;
+    t2[i] += c0 * px + c1 * py + c2 * pz;
+    r0[i] = a0 * m00 + a1 * m10 + a2 * m20;
+    r1[i] = a0 * m01 + a1 * m11 + a2 * m21;
+    r2[i] = a0 * m02 + a1 * m12 + a2 * m22;
+    r3[i] = b0 * m00 + b1 * m10 + b2 * m20;
+    r4[i] = b0 * m01 + b1 * m11 + b2 * m21;
+    r5[i] = b0 * m02 + b1 * m12 + b2 * m22;
+    r6[i] = c0 * m00 + c1 * m10 + c2 * m20;
+    r7[i] = c0 * m01 + c1 * m11 + c2 * m21;
+    r8[i] = c0 * m02 + c1 * m12 + c2 * m22;
+  }
+}
+
 struct FixedOp {
   SE3 g;
 };
@@ -83,7 +206,9 @@ struct Block {
   std::array<std::vector<double>, 9> r;
   std::array<std::vector<double>, 3> t;
   std::vector<double> e, ce, se;
+  std::vector<std::uint64_t> words;
   Block() {
+    words.resize(B);
     for (auto& v : r) v.resize(B);
     for (auto& v : t) v.resize(B);
     e.resize(B);
@@ -175,7 +300,6 @@ void run_block(const std::vector<Op>& ops, Rng& rng, std::size_t n, Block& w) {
   double* __restrict t2 = w.t[2].data();
   double* __restrict e = w.e.data();
   double* __restrict ce = w.ce.data();
-  double* __restrict se = w.se.data();
   {
     const SE3& g = std::get<FixedOp>(ops.front()).g;
     const Eigen::Matrix3d& m = g.rotation();
@@ -189,46 +313,32 @@ void run_block(const std::vector<Op>& ops, Rng& rng, std::size_t n, Block& w) {
   for (std::size_t k = 1; k < ops.size(); ++k) {
     const Op& op = ops[k];
     if (const auto* f = std::get_if<FixedOp>(&op)) {
-      const Eigen::Matrix3d& m = f->g.rotation();
-      const Eigen::Vector3d& p = f->g.translation();
-      const double m00 = m(0, 0), m01 = m(0, 1), m02 = m(0, 2), m10 = m(1, 0), m11 = m(1, 1),
-                   m12 = m(1, 2), m20 = m(2, 0), m21 = m(2, 1), m22 = m(2, 2);
-      const double px = p.x(), py = p.y(), pz = p.z();
-      for (std::size_t i = 0; i < n; ++i) {
-        const double a0 = r0[i], a1 = r1[i], a2 = r2[i];
-        const double b0 = r3[i], b1 = r4[i], b2 = r5[i];
-        const double c0 = r6[i], c1 = r7[i], c2 = r8[i];
-        t0[i] += a0 * px + a1 * py + a2 * pz;
-        t1[i] += b0 * px + b1 * py + b2 * pz;
-        t2[i] += c0 * px + c1 * py + c2 * pz;
-        r0[i] = a0 * m00 + a1 * m10 + a2 * m20;
-        r1[i] = a0 * m01 + a1 * m11 + a2 * m21;
-        r2[i] = a0 * m02 + a1 * m12 + a2 * m22;
-        r3[i] = b0 * m00 + b1 * m10 + b2 * m20;
-        r4[i] = b0 * m01 + b1 * m11 + b2 * m21;
-        r5[i] = b0 * m02 + b1 * m12 + b2 * m22;
-        r6[i] = c0 * m00 + c1 * m10 + c2 * m20;
-        r7[i] = c0 * m01 + c1 * m11 + c2 * m21;
-        r8[i] = c0 * m02 + c1 * m12 + c2 * m22;
+      double m[9], p[3];
+      for (int a = 0; a < 3; ++a) {
+        p[a] = f->g.translation()(a);
+        for (int b = 0; b < 3; ++b) m[3 * a + b] = f->g.rotation()(a, b);
       }
+      double* rr[9] = {r0, r1, r2, r3, r4, r5, r6, r7, r8};
+      double* tt[3] = {t0, t1, t2};
+      fixed_block(rr, tt, m, p, n);
     } else if (const auto* rv = std::get_if<RevoluteOp>(&op)) {
       if (rv->wrapped_normal_sd > 0.0) {
+        // Box-Muller over the block; |z| < 8.7 always (u1 >= 2^-53), so no wrap is needed
+        // while 8.7 sd < pi.
+        const std::size_t h = (n + 1) / 2;
+        for (std::size_t i = 0; i < 2 * h; ++i) w.words[i] = rng.next_u64();
+        box_muller_block(w.words.data(), ce, h);
         const double sd = rv->wrapped_normal_sd;
-        for (std::size_t i = 0; i < n; ++i) e[i] = wrap_angle(sd * rng.normal());
+        if (8.7 * sd < std::numbers::pi)
+          for (std::size_t i = 0; i < n; ++i) e[i] = sd * ce[i];
+        else
+          for (std::size_t i = 0; i < n; ++i) e[i] = wrap_angle(sd * ce[i]);
       } else if (rv->error) {
         for (std::size_t i = 0; i < n; ++i) e[i] = rv->error->sample(rng);
       } else {
         std::fill(e, e + n, 0.0);
       }
-      for (std::size_t i = 0; i < n; ++i) sincos_poly(e[i], se[i], ce[i]);
-      const double cn = rv->c0, sn = rv->s0;
-      for (std::size_t i = 0; i < n; ++i) {
-        const double c = cn * ce[i] - sn * se[i], s = sn * ce[i] + cn * se[i];
-        const double a0 = r0[i], a1 = r1[i], b0 = r3[i], b1 = r4[i], c0 = r6[i], c1 = r7[i];
-        r0[i] = c * a0 + s * a1, r1[i] = c * a1 - s * a0;
-        r3[i] = c * b0 + s * b1, r4[i] = c * b1 - s * b0;
-        r6[i] = c * c0 + s * c1, r7[i] = c * c1 - s * c0;
-      }
+      rotate_z_block(r0, r1, r3, r4, r6, r7, e, rv->c0, rv->s0, n);
     } else if (const auto* pr = std::get_if<PrismaticOp>(&op)) {
       for (std::size_t i = 0; i < n; ++i)
         e[i] = pr->d0 + (pr->error ? pr->error->sample(rng) : 0.0);
