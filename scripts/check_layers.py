@@ -27,7 +27,7 @@ STAGES = {
     "se2": ["group", "lie", "chain", "factor", "link_error", "spectrum", "tool_frame", "factors",
             "synthesis", "exact", "resolution", "accuracy", "gaussian", "sampling", "queries",
             "diagnostics"],
-    "se3": [],
+    "se3": ["group", "chain", "urdf", "sampling", "gaussian"],
     "app": ["csv", "provenance_json", "io", "plot", "resources", "config", "run"],
 }
 

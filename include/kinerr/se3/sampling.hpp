@@ -14,7 +14,7 @@
 
 namespace kinerr {
 
-inline constexpr std::size_t kSE3SampleBlock = 2048;
+inline constexpr std::size_t kSE3SampleBlock = 256;
 
 struct SE3SamplingOptions {
   std::size_t samples = 1'000'000;
