@@ -21,7 +21,7 @@ LAYERS = ["core", "circle", "so3", "se2", "se3", "app"]
 # and unlisted modules of one layer must not include each other (the script says so).
 STAGES = {
     "core": ["errors", "parallel_for", "parallel", "progress", "random", "i_power",
-             "simd_kernels", "quadrature", "bessel_fit", "bessel", "provenance", "grid"],
+             "simd_kernels", "quadrature", "sobol", "bessel_fit", "bessel", "provenance", "grid"],
     "circle": ["angle", "joint_error", "joint_error_families", "line_error"],
     "so3": ["factors"],
     "se2": ["group", "lie", "chain", "factor", "link_error", "spectrum", "tool_frame", "factors",

@@ -11,6 +11,7 @@ add_library(kinerr
   core/parallel.cpp
   core/progress.cpp
   core/quadrature.cpp
+  core/sobol.cpp
   core/simd_kernels.cpp
   circle/joint_error.cpp
   circle/joint_error_families.cpp

@@ -108,6 +108,37 @@ TEST(SE3Sampling, OneJointMeanIsTheFirstFourierCoefficient) {
   }
 }
 
+TEST(SE3Sampling, SobolReplicatesAgreeWithTheClosedFormAndBeatMonteCarlo) {
+  // The one-joint mean of the test above, by randomised QMC: 16 scrambles of 8192 points.
+  const double r = 0.5, q = 0.4;
+  for (const AngleErrorModelPtr& model :
+       {AngleErrorModelPtr(std::make_shared<WrappedNormal>(WrappedNormal::standard(0.6))),
+        AngleErrorModelPtr(std::make_shared<UniformBacklash>(1.0))}) {
+    std::vector<DHRow> rows(2);
+    rows[0].a = r;
+    rows[1].a = 0.2;
+    SE3Chain chain = dh_chain(rows, DHConvention::standard);
+    chain.joints[0].q = q;
+    chain.joints[0].angle_error = model;
+    SE3SamplingOptions o{8192, 3, 2};
+    o.points = SE3SamplingOptions::Points::sobol;
+    o.replicates = 16;
+    const auto s = monte_carlo_summary(chain, o);
+    const std::complex<double> c1 = std::polar(1.0, q) * model->fourier_coefficient(1);
+    // The second link is exact: its tip adds 0.2 e^{i (q + e)} to the first's r e^{i (q + e)}.
+    const std::complex<double> expected = (r + 0.2) * c1;
+    // t_15 at family-wise 1e-4 over these 4 comparisons: 5.2.
+    EXPECT_NEAR(s.position_mean.x(), expected.real(), 5.2 * s.position_mean_se.x());
+    EXPECT_NEAR(s.position_mean.y(), expected.imag(), 5.2 * s.position_mean_se.y());
+    // Plain Monte Carlo at the same 131072 samples: SE = sd / sqrt(n); RQMC is far below.
+    const double mc_se = std::sqrt(s.position_covariance(0, 0) / 131072.0);
+    EXPECT_LT(s.position_mean_se.x(), 0.05 * mc_se);
+    // Thread-count invariance holds for Sobol' points too.
+    o.threads = 1;
+    EXPECT_EQ(monte_carlo_summary(chain, o).position_mean, s.position_mean);
+  }
+}
+
 TEST(SE3Sampling, PrismaticUniformVarianceAndLinkCovariance) {
   std::vector<DHRow> rows(1);
   rows[0].type = SE3JointType::prismatic;

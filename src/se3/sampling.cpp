@@ -12,6 +12,7 @@
 #include "kinerr/circle/angle.hpp"
 #include "kinerr/core/errors.hpp"
 #include "kinerr/core/parallel.hpp"
+#include "kinerr/core/sobol.hpp"
 
 namespace kinerr {
 
@@ -192,14 +193,33 @@ struct RevoluteOp {
   double c0, s0;  // cos, sin of the nominal angle
   AngleErrorModelPtr error;
   double wrapped_normal_sd = 0.0;  // > 0: fast path for WrappedNormal
+  int dim = -1;                    // Sobol' coordinate
 };
 struct PrismaticOp {
   double d0;
   LengthErrorModelPtr error;
+  int dim = -1;
 };
 struct LinkOp {
   std::shared_ptr<const SE3LinkError> error;
+  int dim = -1;  // first of 6 (normal) or 1 (frames)
 };
+
+/// Inverse of the standard normal cdf on (0, 1): Abramowitz & Stegun 26.2.23 (|error| < 4.5e-4)
+/// refined by three Halley steps on 0.5 erfc(-x / sqrt 2) = u (cubic convergence: to rounding).
+double normal_quantile(double u) {
+  const double p = u < 0.5 ? u : 1.0 - u;
+  const double t = std::sqrt(-2.0 * std::log(p));
+  double x = t - (2.515517 + t * (0.802853 + t * 0.010328)) /
+                     (1.0 + t * (1.432788 + t * (0.189269 + t * 0.001308)));
+  if (u < 0.5) x = -x;
+  for (int it = 0; it < 3; ++it) {
+    const double f = 0.5 * std::erfc(-x / std::numbers::sqrt2) - u;
+    const double e = f * std::sqrt(2.0 * std::numbers::pi) * std::exp(0.5 * x * x);
+    x -= e / (1.0 + 0.5 * x * e);
+  }
+  return x;
+}
 using Op = std::variant<FixedOp, RevoluteOp, PrismaticOp, LinkOp>;
 
 struct Block {
@@ -207,6 +227,7 @@ struct Block {
   std::array<std::vector<double>, 3> t;
   std::vector<double> e, ce, se;
   std::vector<std::uint64_t> words;
+  std::vector<std::vector<double>> u;  // Sobol' coordinates, per dimension
   Block() {
     words.resize(B);
     for (auto& v : r) v.resize(B);
@@ -221,6 +242,7 @@ struct Block {
 
 struct SE3SamplingPlan::Impl {
   std::vector<Op> ops;  // ops[0] is a FixedOp (the pose every sample starts from)
+  int dimension = 0;
 };
 
 SE3 SE3PoseBlock::pose(std::size_t i) const {
@@ -248,19 +270,21 @@ SE3SamplingPlan::SE3SamplingPlan(const SE3Chain& chain) {
       double sv, cv;
       const double wrapped = wrap_angle(value);
       sincos_poly(wrapped, sv, cv);
-      RevoluteOp op{cv, sv, j.angle_error, 0.0};
+      RevoluteOp op{cv, sv, j.angle_error, 0.0, j.angle_error ? impl->dimension++ : -1};
       if (const auto* wn = dynamic_cast<const WrappedNormal*>(j.angle_error.get()))
         op.wrapped_normal_sd = wn->stddev();
       impl->ops.push_back(op);
     } else {
       a = SE3(frame_with_z(j.screw.head<3>().normalized()), Eigen::Vector3d::Zero());
       impl->ops.push_back(FixedOp{pending * j.before * a});
-      impl->ops.push_back(PrismaticOp{value, j.length_error});
+      impl->ops.push_back(
+          PrismaticOp{value, j.length_error, j.length_error ? impl->dimension++ : -1});
     }
     pending = a.inverse() * j.after;
     if (j.link_error) {
       impl->ops.push_back(FixedOp{pending});
-      impl->ops.push_back(LinkOp{j.link_error});
+      impl->ops.push_back(LinkOp{j.link_error, impl->dimension});
+      impl->dimension += j.link_error->is_normal() ? 6 : 1;
       pending = SE3::identity();
     }
   }
@@ -283,9 +307,12 @@ SE3SamplingPlan::SE3SamplingPlan(const SE3Chain& chain) {
 
 SE3SamplingPlan::~SE3SamplingPlan() = default;
 
+int SE3SamplingPlan::random_dimension() const { return impl_->dimension; }
+
 namespace {
 
-void run_block(const std::vector<Op>& ops, Rng& rng, std::size_t n, Block& w) {
+/// One block. qmc: the block's Sobol' coordinates (w.u) are used instead of rng.
+void run_block(const std::vector<Op>& ops, Rng& rng, std::size_t n, Block& w, bool qmc) {
   double* __restrict r0 = w.r[0].data();
   double* __restrict r1 = w.r[1].data();
   double* __restrict r2 = w.r[2].data();
@@ -322,7 +349,14 @@ void run_block(const std::vector<Op>& ops, Rng& rng, std::size_t n, Block& w) {
       double* tt[3] = {t0, t1, t2};
       fixed_block(rr, tt, m, p, n);
     } else if (const auto* rv = std::get_if<RevoluteOp>(&op)) {
-      if (rv->wrapped_normal_sd > 0.0) {
+      if (qmc && rv->error) {
+        const double* u = w.u[static_cast<std::size_t>(rv->dim)].data();
+        if (rv->wrapped_normal_sd > 0.0)
+          for (std::size_t i = 0; i < n; ++i)
+            e[i] = wrap_angle(rv->wrapped_normal_sd * normal_quantile(u[i]));
+        else
+          for (std::size_t i = 0; i < n; ++i) e[i] = rv->error->quantile(u[i]);
+      } else if (rv->wrapped_normal_sd > 0.0) {
         // Box-Muller over the block; |z| < 8.7 always (u1 >= 2^-53), so no wrap is needed
         // while 8.7 sd < pi.
         const std::size_t h = (n + 1) / 2;
@@ -348,9 +382,22 @@ void run_block(const std::vector<Op>& ops, Rng& rng, std::size_t n, Block& w) {
         t2[i] += e[i] * r8[i];
       }
     } else {
-      const SE3LinkError& link = *std::get<LinkOp>(op).error;
+      const LinkOp& lk = std::get<LinkOp>(op);
+      const SE3LinkError& link = *lk.error;
       for (std::size_t i = 0; i < n; ++i) {
-        const SE3 g = link.sample(rng);
+        SE3 g;
+        if (!qmc) {
+          g = link.sample(rng);
+        } else if (link.is_normal()) {
+          Vector6d z;
+          for (int c = 0; c < 6; ++c)
+            z[c] = normal_quantile(w.u[static_cast<std::size_t>(lk.dim + c)][i]);
+          g = se3_exp(link.mean() + link.factor() * z);
+        } else {
+          const auto count = static_cast<double>(link.frames().size());
+          const auto k = static_cast<std::size_t>(w.u[static_cast<std::size_t>(lk.dim)][i] * count);
+          g = link.frames()[std::min(k, link.frames().size() - 1)];
+        }
         Eigen::Matrix3d a;
         a << r0[i], r1[i], r2[i], r3[i], r4[i], r5[i], r6[i], r7[i], r8[i];
         const Eigen::Vector3d dt = a * g.translation();
@@ -373,6 +420,17 @@ void SE3SamplingPlan::sample(const SE3SamplingOptions& options,
   const std::size_t blocks = block_count(options.samples);
   const std::size_t workers = static_cast<std::size_t>(std::max(threads, 1));
   std::vector<Block> work(std::min(workers, blocks));
+  const bool qmc = options.points == SE3SamplingOptions::Points::sobol;
+  std::unique_ptr<SobolSequence> sobol;
+  if (qmc && impl_->dimension > 0) {
+    if (impl_->dimension > SobolSequence::kMaxDimension)
+      throw InvalidInput(
+          "points", "sobol supports up to " + std::to_string(SobolSequence::kMaxDimension) +
+                        " random coordinates, this arm has " + std::to_string(impl_->dimension));
+    sobol = std::make_unique<SobolSequence>(impl_->dimension, options.seed, options.replicate);
+    for (Block& w : work)
+      w.u.assign(static_cast<std::size_t>(impl_->dimension), std::vector<double>(B));
+  }
   // Blocks are handed out in chunks of one per worker slot, so each slot owns its work arrays.
   const std::size_t slots = work.size();
   detail::parallel_for(slots, threads, [&](std::size_t slot) {
@@ -381,7 +439,16 @@ void SE3SamplingPlan::sample(const SE3SamplingOptions& options,
       Rng rng = Rng::stream(options.seed, b);
       const std::size_t first = b * B;
       const std::size_t n = std::min(B, options.samples - first);
-      run_block(impl_->ops, rng, n, w);
+      if (sobol) {
+        std::uint64_t bits[SobolSequence::kMaxDimension];
+        sobol->point_bits(first, bits);
+        for (std::size_t i = 0; i < n; ++i) {
+          if (i > 0) sobol->next_bits(first + i - 1, bits);
+          for (int d = 0; d < impl_->dimension; ++d)
+            w.u[static_cast<std::size_t>(d)][i] = (static_cast<double>(bits[d]) + 0.5) * 0x1.0p-52;
+        }
+      }
+      run_block(impl_->ops, rng, n, w, sobol != nullptr);
       SE3PoseBlock view;
       view.first = first;
       view.count = n;
@@ -392,8 +459,11 @@ void SE3SamplingPlan::sample(const SE3SamplingOptions& options,
   });
 }
 
-SE3MonteCarloSummary monte_carlo_summary(const SE3Chain& chain, const SE3SamplingOptions& options) {
-  const SE3SamplingPlan plan(chain);
+namespace {
+
+/// One pass (pseudo-random, or one Sobol' replicate) of monte_carlo_summary().
+SE3MonteCarloSummary one_summary(const SE3SamplingPlan& plan, const SE3Chain& chain,
+                                 const SE3SamplingOptions& options) {
   SE3MonteCarloSummary out;
   out.samples = options.samples;
   out.nominal = chain.nominal();
@@ -451,6 +521,45 @@ SE3MonteCarloSummary monte_carlo_summary(const SE3Chain& chain, const SE3Samplin
   const Eigen::Vector3d mt = total.t1 / n;
   out.position_mean = centre_t + mt;
   out.position_covariance = total.t2 / n - mt * mt.transpose();
+  out.position_mean_se = (out.position_covariance.diagonal() / n).cwiseSqrt();
+  return out;
+}
+
+}  // namespace
+
+SE3MonteCarloSummary monte_carlo_summary(const SE3Chain& chain, const SE3SamplingOptions& options) {
+  const SE3SamplingPlan plan(chain);
+  if (options.points == SE3SamplingOptions::Points::pseudo_random)
+    return one_summary(plan, chain, options);
+  if (options.replicates < 2) throw InvalidInput("replicates", "sobol needs at least 2");
+  // Independent scrambles: average the estimates; their spread gives the error bars.
+  const auto r = static_cast<double>(options.replicates);
+  std::vector<SE3MonteCarloSummary> reps;
+  for (std::size_t k = 0; k < options.replicates; ++k) {
+    SE3SamplingOptions o = options;
+    o.replicate = k;
+    reps.push_back(one_summary(plan, chain, o));
+  }
+  SE3MonteCarloSummary out = reps.front();
+  out.samples = options.samples * options.replicates;
+  out.position_mean.setZero();
+  out.position_covariance.setZero();
+  out.xi_mean.setZero();
+  out.xi_covariance.setZero();
+  for (const auto& s : reps) {
+    out.position_mean += s.position_mean / r;
+    out.position_covariance += s.position_covariance / r;
+    out.xi_mean += s.xi_mean / r;
+    out.xi_covariance += s.xi_covariance / r;
+  }
+  Eigen::Vector3d var_t = Eigen::Vector3d::Zero();
+  Matrix6d var_c = Matrix6d::Zero();
+  for (const auto& s : reps) {
+    var_t += (s.position_mean - out.position_mean).cwiseAbs2() / (r - 1.0);
+    var_c += (s.xi_covariance - out.xi_covariance).cwiseAbs2() / (r - 1.0);
+  }
+  out.position_mean_se = (var_t / r).cwiseSqrt();
+  out.xi_covariance_se = (var_c / r).cwiseSqrt();
   return out;
 }
 

@@ -17,9 +17,18 @@ namespace kinerr {
 inline constexpr std::size_t kSE3SampleBlock = 256;
 
 struct SE3SamplingOptions {
+  enum class Points {
+    pseudo_random,  ///< xoshiro256** streams per block
+    sobol           ///< scrambled Sobol' points (core/sobol.hpp), replicate `replicate`
+  };
   std::size_t samples = 1'000'000;
   std::uint64_t seed = 1;
   int threads = 0;  ///< resolve_threads(): 0 = all hardware threads
+  Points points = Points::pseudo_random;
+  /// sobol: which independent scramble; monte_carlo_summary() runs `replicates` of them, each
+  /// of `samples` points, and takes the error bars from their spread.
+  std::uint64_t replicate = 0;
+  std::size_t replicates = 16;
 };
 
 /// One block of end poses in structure-of-arrays form: sample i of the block is
@@ -46,6 +55,9 @@ class SE3SamplingPlan {
   /// options.threads threads (visit must be safe for that), each exactly once.
   void sample(const SE3SamplingOptions& options,
               const std::function<void(const SE3PoseBlock&)>& visit) const;
+  /// Number of random coordinates per sample (Sobol' dimensions): one per random joint, six per
+  /// normal link error, one per measured-frame link error.
+  int random_dimension() const;
   /// Number of blocks for n samples.
   static std::size_t block_count(std::size_t n) {
     return (n + kSE3SampleBlock - 1) / kSE3SampleBlock;
@@ -57,9 +69,11 @@ class SE3SamplingPlan {
   std::unique_ptr<const Impl> impl_;
 };
 
-/// Sample moments of the end pose, with the standard errors of the means.
+/// Sample moments of the end pose, with the standard errors of the means. With Sobol' points the
+/// moments are averages over the replicates and the standard errors their spread / sqrt(R).
 struct SE3MonteCarloSummary {
-  std::size_t samples = 0;
+  std::size_t samples = 0;  ///< in all (replicates x points for Sobol')
+  Eigen::Vector3d position_mean_se = Eigen::Vector3d::Zero();
   SE3 nominal;
   Eigen::Vector3d position_mean = Eigen::Vector3d::Zero();
   Eigen::Matrix3d position_covariance = Eigen::Matrix3d::Zero();
