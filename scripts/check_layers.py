@@ -27,7 +27,7 @@ STAGES = {
     "se2": ["group", "lie", "chain", "factor", "link_error", "spectrum", "tool_frame", "factors",
             "synthesis", "exact", "resolution", "accuracy", "gaussian", "sampling", "queries",
             "diagnostics"],
-    "se3": ["group", "chain", "urdf", "sampling", "gaussian"],
+    "se3": ["group", "chain", "urdf", "sampling", "gaussian", "queries"],
     "app": ["csv", "provenance_json", "io", "plot", "resources", "config", "run"],
 }
 

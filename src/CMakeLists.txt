@@ -33,6 +33,7 @@ add_library(kinerr
   se3/urdf.cpp
   se3/sampling.cpp
   se3/gaussian.cpp
+  se3/queries.cpp
 )
 add_library(kinerr::kinerr ALIAS kinerr)
 # The Bessel kernels take square roots of positive values only: without errno, sqrt stays one

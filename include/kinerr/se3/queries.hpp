@@ -1,0 +1,38 @@
+#pragma once
+// Tool-point queries of a spatial arm with standard errors (docs/conventions.md, "SE(3)
+// queries"): P(|x - x0| < eps), optionally jointly with the rotation-angle error
+// angle(R R_nom^T) < delta, by Monte Carlo or randomised QMC on the chain, and the same
+// probabilities under a Gaussian pose model (sampled from the Gaussian), side by side.
+#include <limits>
+#include <vector>
+
+#include "kinerr/se3/gaussian.hpp"
+#include "kinerr/se3/sampling.hpp"
+
+namespace kinerr {
+
+struct SE3BallQuery {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< x0, in the base frame
+  double radius = 0.0;                               ///< eps > 0 (length unit)
+  /// delta: also require angle(R R_nom^T) < delta (rad); infinity: position only.
+  double max_angle = std::numeric_limits<double>::infinity();
+};
+
+struct SE3QueryAnswer {
+  double probability = 0.0;
+  double standard_error = 0.0;  ///< binomial sqrt(p(1-p)/n), or the replicates' spread (Sobol')
+};
+
+/// The chain's answers. @throws InvalidInput ("queries[k].radius", ".max_angle") unless radius is
+/// finite and > 0 and max_angle > 0.
+std::vector<SE3QueryAnswer> ball_probabilities(const SE3Chain& chain,
+                                               const std::vector<SE3BallQuery>& queries,
+                                               const SE3SamplingOptions& options);
+
+/// The same probabilities for T = exp(xi^) mean, xi ~ N(0, covariance), from options.samples
+/// draws of xi (pseudo-random, seeded by options.seed).
+std::vector<SE3QueryAnswer> ball_probabilities(const SE3Gaussian& gaussian, const SE3& tool_nominal,
+                                               const std::vector<SE3BallQuery>& queries,
+                                               const SE3SamplingOptions& options);
+
+}  // namespace kinerr

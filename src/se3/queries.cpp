@@ -1,0 +1,118 @@
+#include "kinerr/se3/queries.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include <Eigen/Eigenvalues>
+
+#include "kinerr/core/errors.hpp"
+
+namespace kinerr {
+
+namespace {
+
+void check(const std::vector<SE3BallQuery>& queries) {
+  for (std::size_t k = 0; k < queries.size(); ++k) {
+    const std::string f = "queries[" + std::to_string(k) + "]";
+    if (!queries[k].centre.allFinite()) throw InvalidInput(f + ".centre", "must be finite");
+    if (!std::isfinite(queries[k].radius) || !(queries[k].radius > 0.0))
+      throw InvalidInput(f + ".radius", "must be a finite number > 0");
+    if (!(queries[k].max_angle > 0.0)) throw InvalidInput(f + ".max_angle", "must be > 0");
+  }
+}
+
+/// cos(angle(R N^T)) > cos(delta) <=> angle < delta, with tr(R N^T) = sum R .* N.
+bool hit(const SE3BallQuery& q, const Eigen::Vector3d& t, double trace_rn) {
+  if ((t - q.centre).squaredNorm() >= q.radius * q.radius) return false;
+  if (!std::isfinite(q.max_angle) || q.max_angle >= std::numbers::pi) return true;
+  return 0.5 * (trace_rn - 1.0) > std::cos(q.max_angle);
+}
+
+std::vector<double> counts_of(const SE3SamplingPlan& plan, const SE3& nominal,
+                              const std::vector<SE3BallQuery>& queries,
+                              const SE3SamplingOptions& options) {
+  const std::size_t blocks = SE3SamplingPlan::block_count(options.samples);
+  std::vector<std::vector<double>> per_block(blocks, std::vector<double>(queries.size(), 0.0));
+  const Eigen::Matrix3d& n = nominal.rotation();
+  plan.sample(options, [&](const SE3PoseBlock& b) {
+    auto& c = per_block[b.first / kSE3SampleBlock];
+    for (std::size_t i = 0; i < b.count; ++i) {
+      const Eigen::Vector3d t(b.t[0][i], b.t[1][i], b.t[2][i]);
+      double tr = 0.0;
+      for (int r = 0; r < 3; ++r)
+        for (int col = 0; col < 3; ++col) tr += b.r[3 * r + col][i] * n(r, col);
+      for (std::size_t k = 0; k < queries.size(); ++k) c[k] += hit(queries[k], t, tr) ? 1.0 : 0.0;
+    }
+  });
+  std::vector<double> total(queries.size(), 0.0);
+  for (const auto& c : per_block)
+    for (std::size_t k = 0; k < c.size(); ++k) total[k] += c[k];
+  return total;
+}
+
+}  // namespace
+
+std::vector<SE3QueryAnswer> ball_probabilities(const SE3Chain& chain,
+                                               const std::vector<SE3BallQuery>& queries,
+                                               const SE3SamplingOptions& options) {
+  check(queries);
+  const SE3SamplingPlan plan(chain);
+  const SE3 nominal = chain.nominal();
+  const double n = static_cast<double>(options.samples);
+  std::vector<SE3QueryAnswer> out(queries.size());
+  if (options.points == SE3SamplingOptions::Points::pseudo_random) {
+    const auto c = counts_of(plan, nominal, queries, options);
+    for (std::size_t k = 0; k < c.size(); ++k) {
+      const double p = c[k] / n;
+      out[k] = {p, std::sqrt(p * (1.0 - p) / n)};
+    }
+    return out;
+  }
+  if (options.replicates < 2) throw InvalidInput("replicates", "sobol needs at least 2");
+  const auto r = static_cast<double>(options.replicates);
+  std::vector<std::vector<double>> reps;
+  for (std::size_t j = 0; j < options.replicates; ++j) {
+    SE3SamplingOptions o = options;
+    o.replicate = j;
+    auto c = counts_of(plan, nominal, queries, o);
+    for (double& v : c) v /= n;
+    reps.push_back(std::move(c));
+  }
+  for (std::size_t k = 0; k < queries.size(); ++k) {
+    double mean = 0.0, var = 0.0;
+    for (const auto& c : reps) mean += c[k] / r;
+    for (const auto& c : reps) var += (c[k] - mean) * (c[k] - mean) / (r - 1.0);
+    out[k] = {mean, std::sqrt(var / r)};
+  }
+  return out;
+}
+
+std::vector<SE3QueryAnswer> ball_probabilities(const SE3Gaussian& gaussian, const SE3& tool_nominal,
+                                               const std::vector<SE3BallQuery>& queries,
+                                               const SE3SamplingOptions& options) {
+  check(queries);
+  if (options.samples == 0) throw InvalidInput("samples", "must be >= 1");
+  const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(gaussian.covariance);
+  const Matrix6d root =
+      eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+  Rng rng(options.seed);
+  std::vector<double> c(queries.size(), 0.0);
+  for (std::size_t i = 0; i < options.samples; ++i) {
+    Vector6d z;
+    for (int d = 0; d < 6; ++d) z[d] = rng.normal();
+    const SE3 g = se3_exp(root * z) * gaussian.mean;
+    const double tr = (g.rotation().cwiseProduct(tool_nominal.rotation())).sum();
+    for (std::size_t k = 0; k < queries.size(); ++k)
+      c[k] += hit(queries[k], g.translation(), tr) ? 1.0 : 0.0;
+  }
+  const double n = static_cast<double>(options.samples);
+  std::vector<SE3QueryAnswer> out(queries.size());
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    const double p = c[k] / n;
+    out[k] = {p, std::sqrt(p * (1.0 - p) / n)};
+  }
+  return out;
+}
+
+}  // namespace kinerr
