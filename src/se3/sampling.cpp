@@ -22,6 +22,8 @@ constexpr std::size_t B = kSE3SampleBlock;
 
 /// A rotation taking e_z to the unit vector u (any one; the joint is symmetric about its axis).
 Eigen::Matrix3d frame_with_z(const Eigen::Vector3d& u) {
+  // z itself (every DH joint): the identity keeps the fixed transforms sparse.
+  if (u.isApprox(Eigen::Vector3d::UnitZ(), 1e-15)) return Eigen::Matrix3d::Identity();
   const Eigen::Vector3d helper =
       std::abs(u.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
   const Eigen::Vector3d x = helper.cross(u).normalized();
@@ -186,6 +188,36 @@ void fixed_block(double* const* __restrict rr, double* const* __restrict tt, con
   }
 }
 
+/// (R, t) <- (R, t) (Rx(c, s), p): a fixed transform whose rotation is about x (every DH row's
+/// Rx(alpha)): column 0 stays, columns 1 and 2 rotate.
+KINERR_SE3_MULTIVERSION
+void fixed_x_block(double* const* __restrict rr, double* const* __restrict tt, double c, double s,
+                   const double* p, std::size_t n) {
+  double* __restrict r0 = rr[0];
+  double* __restrict r1 = rr[1];
+  double* __restrict r2 = rr[2];
+  double* __restrict r3 = rr[3];
+  double* __restrict r4 = rr[4];
+  double* __restrict r5 = rr[5];
+  double* __restrict r6 = rr[6];
+  double* __restrict r7 = rr[7];
+  double* __restrict r8 = rr[8];
+  double* __restrict t0 = tt[0];
+  double* __restrict t1 = tt[1];
+  double* __restrict t2 = tt[2];
+  const double px = p[0], py = p[1], pz = p[2];
+#pragma omp simd
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a1 = r1[i], a2 = r2[i], b1 = r4[i], b2 = r5[i], c1 = r7[i], c2 = r8[i];
+    t0[i] += r0[i] * px + a1 * py + a2 * pz;
+    t1[i] += r3[i] * px + b1 * py + b2 * pz;
+    t2[i] += r6[i] * px + c1 * py + c2 * pz;
+    r1[i] = c * a1 + s * a2, r2[i] = c * a2 - s * a1;
+    r4[i] = c * b1 + s * b2, r5[i] = c * b2 - s * b1;
+    r7[i] = c * c1 + s * c2, r8[i] = c * c2 - s * c1;
+  }
+}
+
 struct FixedOp {
   SE3 g;
 };
@@ -347,7 +379,13 @@ void run_block(const std::vector<Op>& ops, Rng& rng, std::size_t n, Block& w, bo
       }
       double* rr[9] = {r0, r1, r2, r3, r4, r5, r6, r7, r8};
       double* tt[3] = {t0, t1, t2};
-      fixed_block(rr, tt, m, p, n);
+      // Exactly a rotation about x (structural zeros and ones, as DH rows produce them).
+      const bool about_x = m[0] == 1.0 && m[1] == 0.0 && m[2] == 0.0 && m[3] == 0.0 &&
+                           m[6] == 0.0 && m[4] == m[8] && m[7] == -m[5];
+      if (about_x)
+        fixed_x_block(rr, tt, m[4], m[7], p, n);
+      else
+        fixed_block(rr, tt, m, p, n);
     } else if (const auto* rv = std::get_if<RevoluteOp>(&op)) {
       if (qmc && rv->error) {
         const double* u = w.u[static_cast<std::size_t>(rv->dim)].data();
