@@ -218,6 +218,41 @@ void fixed_x_block(double* const* __restrict rr, double* const* __restrict tt, d
   }
 }
 
+/// Eight xoshiro256** generators side by side (seeded from the block's Rng), so that the raw
+/// words for Box-Muller come out of a vectorised loop; the constants 5 and 9 are shifts and adds.
+struct LaneRng {
+  static constexpr std::size_t L = 8;
+  std::uint64_t s0[L], s1[L], s2[L], s3[L];
+  explicit LaneRng(Rng& rng) {
+    for (std::size_t l = 0; l < L; ++l) {
+      std::uint64_t sm = rng.next_u64();
+      s0[l] = splitmix64(sm), s1[l] = splitmix64(sm), s2[l] = splitmix64(sm),
+      s3[l] = splitmix64(sm);
+    }
+  }
+};
+
+static inline std::uint64_t rotl64(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+
+/// words[0..count) (count a multiple of LaneRng::L) from the lanes, lane l filling l, l + L, ...
+KINERR_SE3_MULTIVERSION
+void lane_words(LaneRng& g, std::uint64_t* __restrict words, std::size_t count) {
+  constexpr std::size_t L = LaneRng::L;
+  for (std::size_t i = 0; i < count; i += L) {
+#pragma omp simd
+    for (std::size_t l = 0; l < L; ++l) {
+      words[i + l] = rotl64(g.s1[l] * 5, 7) * 9;
+      const std::uint64_t t = g.s1[l] << 17;
+      g.s2[l] ^= g.s0[l];
+      g.s3[l] ^= g.s1[l];
+      g.s1[l] ^= g.s2[l];
+      g.s0[l] ^= g.s3[l];
+      g.s2[l] ^= t;
+      g.s3[l] = rotl64(g.s3[l], 45);
+    }
+  }
+}
+
 struct FixedOp {
   SE3 g;
 };
@@ -398,7 +433,8 @@ void run_block(const std::vector<Op>& ops, Rng& rng, std::size_t n, Block& w, bo
         // Box-Muller over the block; |z| < 8.7 always (u1 >= 2^-53), so no wrap is needed
         // while 8.7 sd < pi.
         const std::size_t h = (n + 1) / 2;
-        for (std::size_t i = 0; i < 2 * h; ++i) w.words[i] = rng.next_u64();
+        LaneRng lanes(rng);
+        lane_words(lanes, w.words.data(), (2 * h + LaneRng::L - 1) / LaneRng::L * LaneRng::L);
         box_muller_block(w.words.data(), ce, h);
         const double sd = rv->wrapped_normal_sd;
         if (8.7 * sd < std::numbers::pi)
