@@ -21,14 +21,14 @@ LAYERS = ["core", "circle", "so3", "se2", "se3", "app"]
 # and unlisted modules of one layer must not include each other (the script says so).
 STAGES = {
     "core": ["errors", "parallel_for", "parallel", "progress", "random", "i_power",
-             "simd_kernels", "quadrature", "bessel_fit", "bessel", "provenance", "grid"],
+             "simd_kernels", "quadrature", "sobol", "bessel_fit", "bessel", "provenance", "grid"],
     "circle": ["angle", "joint_error", "joint_error_families", "line_error"],
     "so3": ["factors", "wigner", "spectrum", "marginals"],
     "se2": ["group", "lie", "link_error_models", "chain", "spectrum", "factors", "link_error",
             "factorize", "tool_frame",
             "synthesis", "exact", "resolution", "accuracy", "gaussian", "sampling", "queries",
             "diagnostics"],
-    "se3": [],
+    "se3": ["group", "chain", "urdf", "sampling", "gaussian", "queries"],
     "app": ["csv", "provenance_json", "io", "plot", "limits", "config", "resources", "run"],
 }
 

@@ -12,6 +12,7 @@ packages=(
   pybind11-dev python3-pybind11 python3-dev
   python3-numpy python3-scipy python3-matplotlib python3-mpmath python3-pytest
   clang-14 libclang-rt-14-dev llvm-14
+  liburdfdom-dev liborocos-kdl-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -11,9 +11,11 @@ add_library(kinerr
   core/parallel.cpp
   core/progress.cpp
   core/quadrature.cpp
+  core/sobol.cpp
   core/simd_kernels.cpp
   circle/joint_error.cpp
   circle/joint_error_families.cpp
+  circle/line_error.cpp
   so3/wigner.cpp
   so3/spectrum.cpp
   so3/marginals.cpp
@@ -33,6 +35,12 @@ add_library(kinerr
   se2/sampling.cpp
   se2/tool_frame.cpp
   se2/queries.cpp
+  se3/group.cpp
+  se3/chain.cpp
+  se3/urdf.cpp
+  se3/sampling.cpp
+  se3/gaussian.cpp
+  se3/queries.cpp
 )
 add_library(kinerr::kinerr ALIAS kinerr)
 # The Bessel kernels take square roots of positive values only: without errno, sqrt stays one
@@ -52,7 +60,7 @@ target_include_directories(kinerr
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kinerr
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE Threads::Threads)
+  PRIVATE Threads::Threads PkgConfig::URDFDOM)
 if(KINERR_IS_TOP_LEVEL)
   target_compile_options(kinerr PRIVATE ${KINERR_WARNING_OPTIONS})
 endif()

@@ -40,3 +40,11 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_layers.py
                    ${PROJECT_SOURCE_DIR})
 endif()
+
+# Orocos KDL (LGPL) is the independent forward-kinematics reference of the SE(3) arms; it is
+# linked into that test only, never into kinerr.
+if(TARGET test_se3_fk)
+  find_package(orocos_kdl REQUIRED)
+  target_link_libraries(test_se3_fk PRIVATE ${orocos_kdl_LIBRARIES})
+  target_include_directories(test_se3_fk PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+endif()

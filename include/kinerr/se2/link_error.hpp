@@ -23,6 +23,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "kinerr/circle/line_error.hpp"
 #include "kinerr/core/random.hpp"
 #include "kinerr/se2/group.hpp"
 #include "kinerr/se2/chain.hpp"
