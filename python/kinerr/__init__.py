@@ -15,10 +15,18 @@ Formulas and conventions: docs/conventions.md; configuration files: docs/config.
 Errors are raised as kinerr.InvalidInput / kinerr.ConfigError (ValueError), kinerr.ResourceLimit
 (ValueError and MemoryError) and kinerr.OutputError (OSError), all kinerr.Error, with the
 messages the `kinerr` command-line tool prints.
+
+
+Configurations as typed keyword-argument objects (every key of docs/config.md): kinerr.config;
+query answers, report and notebook views of results: kinerr.results (attached to RunResult);
+matplotlib pictures: kinerr.plotting (imports matplotlib when used).
 """
 
 from . import _core
 from ._core import *  # noqa: F401,F403  (every public name of the compiled module; see _core.pyi)
+from . import config, results
+
+results.install()
 
 __version__: str = _core.__version__
 

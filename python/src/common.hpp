@@ -70,5 +70,6 @@ void bind_grid(py::module_& m);
 void bind_fourier(py::module_& m);
 void bind_sampling(py::module_& m);
 void bind_run(py::module_& m);
+void bind_results(py::module_& m);
 
 }  // namespace kinerr::python

@@ -118,4 +118,5 @@ PYBIND11_MODULE(_core, m) {
   bind_fourier(m);
   bind_sampling(m);
   bind_run(m);
+  bind_results(m);
 }

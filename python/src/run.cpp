@@ -60,7 +60,9 @@ void bind_run(py::module_& m) {
              return spec;
            }),
            py::arg("count") = 180, "Number of cells.")
-      .def_readwrite("count", &OrientationGridSpec::count, "Number of cells.");
+      .def_readwrite("count", &OrientationGridSpec::count, "Number of cells.")
+      .def_readwrite("range", &OrientationGridSpec::range,
+                     "(lo, hi) in rad (world orientation), or None: the whole circle.");
   py::class_<FullGridSpec>(m, "FullGridSpec",
                            "grids.full: a Cartesian plane times theta_count angles.")
       .def(py::init([](const CartesianGridSpec& plane, std::size_t theta_count) {
@@ -86,6 +88,11 @@ void bind_run(py::module_& m) {
            "Band limit M and p-grid rule, or a tolerance from which the run chooses both.")
       .def_readwrite("band_limit", &FourierSpec::band_limit, "M: |m|, |n| <= M.")
       .def_readwrite("quadrature", &FourierSpec::quadrature, "The p-grid rule.")
+      .def_readwrite("frame", &FourierSpec::frame,
+                     "fourier.frame: 'base' or 'tool' (the error in the nominal tool frame).")
+      .def_readwrite("unresolved_error", &FourierSpec::unresolved_error,
+                     "fourier.unresolved: True ('error') refuses a run the resolution assessment "
+                     "warns about; False ('warn') reports it.")
       .def_readwrite("resolution_tolerance", &FourierSpec::resolution_tolerance,
                      "fourier.resolution.tolerance: if set, the band limit and p-grid come from "
                      "choose_resolution() instead of band_limit and quadrature; None otherwise.");
@@ -114,6 +121,8 @@ void bind_run(py::module_& m) {
       .def_readwrite("fourier_spec", &RunConfig::fourier_spec, "Band limit and p-grid.")
       .def_readwrite("brute_force", &RunConfig::brute_force, "BruteForceOptions or None.")
       .def_readwrite("monte_carlo", &RunConfig::monte_carlo, "MonteCarloOptions or None.")
+      .def_readwrite("exact", &RunConfig::exact,
+                     "methods.exact: the 2R/3R exact reference (se2/exact.hpp).")
       .def_readwrite("gaussian_first_order", &RunConfig::gaussian_first_order,
                      "Whether the small-error Gaussian (adjoint compounding) runs.")
       .def_readwrite("gaussian_second_order", &RunConfig::gaussian_second_order,
@@ -182,7 +191,9 @@ void bind_run(py::module_& m) {
           },
           "Methods and grids.");
 
-  m.def("parse_run_config", &parse_run_config, py::arg("yaml_text"), py::arg("source") = "<string>",
+  m.def("parse_run_config",
+        static_cast<RunConfig (*)(const std::string&, const std::string&)>(&parse_run_config),
+        py::arg("yaml_text"), py::arg("source") = "<string>",
         "Parses a YAML configuration (docs/config.md); `source` names it in messages. Raises "
         "ConfigError ('SOURCE: FIELD (line N): problem') for malformed YAML, unknown keys, wrong "
         "types, missing keys and bad values.");

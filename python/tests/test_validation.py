@@ -126,3 +126,45 @@ def test_valid_values_still_pass():
     config = kinerr.parse_run_config(CONFIG)
     result = kinerr.execute_run(config)
     assert "orientation" in result.densities["fourier"]
+
+
+def test_v_py_config_keyword():
+    """V-py-config-keyword: an unknown keyword argument or attribute of a kinerr.config class."""
+    from kinerr import config as kc
+
+    e = refusal(kinerr.ConfigError, lambda: kc.Link(lenght=1))
+    assert e.field == "Link.lenght" and "allowed: end_frame_error, joint_error, length" in str(e)
+    link = kc.Link(length=1)
+    e = refusal(kinerr.ConfigError, lambda: setattr(link, "nominal", 3))
+    assert e.field == "Link.nominal"
+
+
+def test_v_py_config_type():
+    """V-py-config-type: a value of the wrong type for a kinerr.config key."""
+    from kinerr import config as kc
+
+    e = refusal(kinerr.ConfigError, lambda: kc.Fourier(band_limit=2.5))
+    assert str(e) == "Fourier.band_limit: must be an integer, got 2.5"
+    e = refusal(kinerr.ConfigError, lambda: kc.Outputs(png="yes"))
+    assert e.field == "Outputs.png" and "True or False" in str(e)
+
+
+def test_v_py_config_nan():
+    """V-py-config-nan: NaN and infinities in kinerr.config numbers."""
+    from kinerr import config as kc
+
+    e = refusal(kinerr.ConfigError, lambda: kc.Link(length=math.nan))
+    assert str(e) == "Link.length: must be a finite number, got nan"
+    e = refusal(kinerr.ConfigError, lambda: kc.Pose(x=-math.inf))
+    assert e.field == "Pose.x" and "finite" in str(e)
+
+
+def test_v_py_config_rules():
+    """V-py-config-rules: objects meet the file's rules with the file's messages."""
+    from kinerr import config as kc
+
+    run = kc.Run(units=kc.Units(length="m", angle="deg"), chain=kc.Chain(links=[kc.Link(length=1)]),
+                 fourier=kc.Fourier(band_limit=513), grids=kc.Grids(orientation=kc.Orientation(count=8)))
+    e = refusal(kinerr.ConfigError, run.to_run_config)
+    assert str(e) == "<python>: fourier.band_limit: must lie in [0, 512], got 513"
+    assert e.field == "fourier.band_limit" and e.file == "<python>"

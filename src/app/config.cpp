@@ -624,6 +624,10 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
   } catch (const YAML::Exception& e) {
     throw ConfigError(source, "", "malformed YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
+  return parse_run_config(root, source);
+}
+
+RunConfig parse_run_config(const YAML::Node& root, const std::string& source) {
   RunConfig config;
   config.source = source;
   const Field top(root, "", &config.source);

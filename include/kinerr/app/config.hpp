@@ -14,6 +14,10 @@
 #include "kinerr/se2/sampling.hpp"
 #include "kinerr/se2/spectrum.hpp"
 
+namespace YAML {
+class Node;
+}
+
 namespace kinerr {
 
 struct CartesianGridSpec {
@@ -99,6 +103,9 @@ void validate_run_config(const RunConfig& config);
 /// @throws ConfigError ("SOURCE: FIELD: problem") for malformed YAML, unknown keys, wrong types,
 ///         missing required keys and values that break a rule.
 RunConfig parse_run_config(const std::string& yaml_text, const std::string& source);
+/// The same for a tree built in code (the Python configuration objects build one): the same rules
+/// and messages; nodes without a position in a file give messages without "(line N)".
+RunConfig parse_run_config(const YAML::Node& root, const std::string& source);
 /// Reads and parses a file. @throws ConfigError (also if the file cannot be read).
 RunConfig load_run_config(const std::filesystem::path& path);
 
