@@ -4,8 +4,9 @@ objects (no YAML text reaches kinerr) equals the CLI's outputs bit for bit: ever
 the wall times).
 
 The examples are reduced the same way on both sides so that the test is fast: Monte Carlo and
-brute-force samples and grid counts are capped (REDUCE), and the result is written as YAML for the
-CLI. The typed objects are built from the reduced tree with kinerr.config.from_tree.
+brute-force samples, grid counts, band limits, p-nodes and resolution tolerances are capped
+(reduce()), tool-frame examples lose their joint queries, and the result is written as YAML for
+the CLI. The typed objects are built from the reduced tree with kinerr.config.from_tree.
 """
 
 import json
@@ -47,6 +48,10 @@ def reduce(tree, source_dir):
         grid["panels"] = max(1, min(grid["panels"], MAX_NODES // grid.get("order", 10)))
     if "queries" in tree:
         tree["queries"]["hdr_grid"] = min(tree["queries"].get("hdr_grid", 201), 61)
+        if fourier.get("frame") == "tool":
+            # Joint queries in the tool frame sum thousands of frequencies for these tiny
+            # half-widths (tens of seconds); the base-frame examples keep theirs.
+            tree["queries"].pop("delta", None)
     for link in tree["chain"]["links"]:
         frame = link.get("end_frame_error", {})
         if "file" in frame:

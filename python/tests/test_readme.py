@@ -27,3 +27,16 @@ def test_readme_python_example_runs(source_dir, tmp_path):
     assert abs(mass - 0.9783) < 1e-3 and l1 < 0.16
     assert "run 'paper-figure2': 3 links" in run.stdout
     assert "arm.yaml: chain.links" in run.stdout  # the ConfigError's message was printed
+
+
+def test_readme_config_example_runs(source_dir, tmp_path):
+    """The README's kinerr.config example (typed objects, queries table, picture) runs."""
+    text = (source_dir / "README.md").read_text()
+    start = text.index("Everything a YAML file can say")
+    block = re.search(r"```python\n(.*?)```", text[start:], re.S).group(1)
+    script = tmp_path / "readme_config_example.py"
+    script.write_text("import matplotlib\nmatplotlib.use('Agg')\n" + block)
+    run = subprocess.run([sys.executable, str(script)], cwd=source_dir, capture_output=True,
+                         text=True, timeout=120)
+    assert run.returncode == 0, run.stderr
+    assert "monte_carlo" in run.stdout and "disc" in run.stdout  # the to_pandas() table
