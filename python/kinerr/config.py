@@ -402,7 +402,7 @@ SPECS: dict[str, tuple[type, ...]] = {
 }
 
 
-def execute(run: Run, progress: Any = None) -> Any:
+def execute(run: Run) -> Any:
     """Builds the RunConfig of `run` and executes it as `kinerr run` would (a RunResult)."""
     if not isinstance(run, Run):
         raise config_error("run", f"must be a kinerr.config.Run, got {_describe(run)}")
