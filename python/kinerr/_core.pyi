@@ -573,6 +573,7 @@ class FourierSpec:
     resolution_tolerance: float | None
     frame: str
     unresolved_error: bool
+    accuracy: FourierAccuracySpec
     def __init__(
         self,
         band_limit: int = 10,
@@ -608,6 +609,8 @@ class RunConfig:
     orientation: OrientationGridSpec | None
     full: FullGridSpec | None
     outputs: OutputSpec
+    queries: QuerySpec | None
+    limits: ResourceLimits
     def __init__(self) -> None: ...
 
 class RunResult:
@@ -743,3 +746,34 @@ class QueryMonteCarlo:
     def seconds(self) -> float: ...
 
 def nominal_arm(chain: SE2Chain) -> list[tuple[float, float]]: ...
+
+class FourierAccuracySpec:
+    """fourier.tolerance / p_max / options of the accurate path."""
+
+    tolerance: float | None
+    p_max: float | None
+    singular_terms: bool
+    clamp_support: bool
+    nonnegative: bool
+    @property
+    def has_window(self) -> bool: ...
+    def __init__(self) -> None: ...
+
+class ResourceLimits:
+    """limits: memory and time."""
+
+    max_memory_bytes: float
+    max_seconds: float
+    def __init__(self) -> None: ...
+
+class QuerySpec:
+    """queries of a RunConfig."""
+
+    target: SE2
+    eps: list[float]
+    delta: list[float]
+    radius_probabilities: list[float]
+    hdr_probabilities: list[float]
+    moments: bool
+    hdr_grid_count: int
+    def __init__(self) -> None: ...

@@ -54,8 +54,8 @@ YAML::Node to_node(py::handle object, const std::string& path) {
 /// The report `kinerr run` writes (NAME-report.json), written by write_run_outputs() itself into
 /// a temporary directory (the CLI's own code path, so the two cannot differ) and read back.
 std::string report_text(RunResult& result) {
-  char pattern[] = "/tmp/kinerr-report-XXXXXX";
-  const char* directory = mkdtemp(pattern);
+  std::string pattern = (std::filesystem::temp_directory_path() / "kinerr-report-XXXXXX").string();
+  const char* directory = mkdtemp(pattern.data());
   if (directory == nullptr) throw OutputError("cannot create a temporary directory for the report");
   const OutputSpec saved = result.config.outputs;
   result.config.outputs = OutputSpec{false, false, true};
@@ -85,6 +85,40 @@ py::dict estimate_dict(const Estimate& e) {
 }  // namespace
 
 void bind_results(py::module_& m) {
+  py::class_<FourierAccuracySpec>(
+      m, "FourierAccuracySpec",
+      "fourier.tolerance / p_max / singular_terms / clamp_support / nonnegative of a RunConfig "
+      "(se2/accuracy.hpp; a window is set through kinerr.config).")
+      .def(py::init<>(), "Defaults: no tolerance, no p_max, singular terms and clamp on.")
+      .def_readwrite("tolerance", &FourierAccuracySpec::tolerance,
+                     "Error control: the L1 error of the position density, or None.")
+      .def_readwrite("p_max", &FourierAccuracySpec::p_max, "The accurate path's p_max, or None.")
+      .def_readwrite("singular_terms", &FourierAccuracySpec::singular_terms,
+                     "Subtract the boundary and fold-circle terms.")
+      .def_readwrite("clamp_support", &FourierAccuracySpec::clamp_support,
+                     "Zero outside the reachable disk.")
+      .def_readwrite("nonnegative", &FourierAccuracySpec::nonnegative,
+                     "Clip negative values and rescale to the mass before clipping.")
+      .def_property_readonly(
+          "has_window", [](const FourierAccuracySpec& a) { return a.window.has_value(); },
+          "Whether a window tapers the p-integral.");
+  py::class_<ResourceLimits>(m, "ResourceLimits", "limits: the memory and time a run may need.")
+      .def(py::init<>(), "Defaults: half the physical memory, 3600 s.")
+      .def_readwrite("max_memory_bytes", &ResourceLimits::max_memory_bytes,
+                     "Peak memory in bytes (0: the default fraction of the machine's).")
+      .def_readwrite("max_seconds", &ResourceLimits::max_seconds, "Estimated wall time (s).");
+  py::class_<QuerySpec>(m, "QuerySpec",
+                        "queries of a RunConfig (lengths in the length unit, "
+                        "angles in rad).")
+      .def(py::init<>(), "Defaults: no eps; radii 0.5, 0.9, 0.95, 0.99; hdr 0.5, 0.9, 0.99.")
+      .def_readwrite("target", &QuerySpec::target, "x0 and theta0 (world frame, an SE2).")
+      .def_readwrite("eps", &QuerySpec::eps, "Disc radii.")
+      .def_readwrite("delta", &QuerySpec::delta, "Orientation half-widths (rad).")
+      .def_readwrite("radius_probabilities", &QuerySpec::radius_probabilities, "queries.radii.")
+      .def_readwrite("hdr_probabilities", &QuerySpec::hdr_probabilities, "queries.hdr.")
+      .def_readwrite("moments", &QuerySpec::moments, "queries.moments.")
+      .def_readwrite("hdr_grid_count", &QuerySpec::hdr_grid_count, "queries.hdr_grid.");
+
   m.def(
       "_run_config_from_tree",
       [](py::dict tree, const std::string& source) {

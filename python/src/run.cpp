@@ -93,6 +93,8 @@ void bind_run(py::module_& m) {
       .def_readwrite("unresolved_error", &FourierSpec::unresolved_error,
                      "fourier.unresolved: True ('error') refuses a run the resolution assessment "
                      "warns about; False ('warn') reports it.")
+      .def_readwrite("accuracy", &FourierSpec::accuracy,
+                     "FourierAccuracySpec: tolerance, p_max and the accurate path's options.")
       .def_readwrite("resolution_tolerance", &FourierSpec::resolution_tolerance,
                      "fourier.resolution.tolerance: if set, the band limit and p-grid come from "
                      "choose_resolution() instead of band_limit and quadrature; None otherwise.");
@@ -134,6 +136,8 @@ void bind_run(py::module_& m) {
       .def_readwrite("orientation", &RunConfig::orientation, "OrientationGridSpec or None.")
       .def_readwrite("full", &RunConfig::full, "FullGridSpec or None.")
       .def_readwrite("outputs", &RunConfig::outputs, "Which files write_run_outputs() writes.")
+      .def_readwrite("queries", &RunConfig::queries, "QuerySpec or None.")
+      .def_readwrite("limits", &RunConfig::limits, "ResourceLimits of the run.")
       .def(
           "__repr__",
           [](const RunConfig& c) {

@@ -297,3 +297,27 @@ def test_from_tree_round_trips():
                                      kc.Component(weight=0.5, error=kc.Uniform(width=3))])
     link = kc.Link(length=1, joint_error=mixture)
     assert kc.from_tree(link.to_tree(), "chain.links[]") == link
+
+
+def test_run_config_members_hold_what_the_objects_set():
+    """The C++ RunConfig built from objects carries every new member (frame, accuracy, unresolved,
+    exact, queries, limits, orientation range), readable and writable from Python."""
+    import math
+
+    run = objects(fourier=kc.Fourier(p_max=20, singular_terms=False, nonnegative=True,
+                                     unresolved="error"),
+                  queries=kc.Queries(eps=[0.1, 0.2], delta=5, hdr=[], hdr_grid=33),
+                  limits=kc.Limits(max_memory_gb=2, max_seconds=60),
+                  grids=kc.Grids(orientation=kc.Orientation(count=8, range=[-90, 90])))
+    c = run.to_run_config()
+    a = c.fourier_spec.accuracy
+    assert (a.tolerance, a.p_max, a.singular_terms, a.clamp_support, a.nonnegative) == (
+        None, 20.0, False, True, True)
+    assert c.fourier_spec.unresolved_error and c.fourier_spec.frame == "base" and not c.exact
+    assert c.queries.eps == [0.1, 0.2] and c.queries.delta == [math.radians(5)]
+    assert c.queries.hdr_probabilities == [] and c.queries.hdr_grid_count == 33
+    assert (c.limits.max_memory_bytes, c.limits.max_seconds) == (2e9, 60.0)
+    assert c.orientation.range == (-math.pi / 2, math.pi / 2)
+    c.fourier_spec.frame = "sideways"  # the C++ rules still apply to a struct edited in Python
+    with pytest.raises(kinerr.InvalidInput, match="fourier_spec.frame"):
+        kinerr.execute_run(c)
