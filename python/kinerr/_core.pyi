@@ -555,6 +555,7 @@ class OrientationGridSpec:
     """grids.orientation of a configuration."""
 
     count: int
+    range: tuple[float, float] | None
     def __init__(self, count: int = 180) -> None: ...
 
 class FullGridSpec:
@@ -570,6 +571,9 @@ class FourierSpec:
     band_limit: int
     quadrature: RadialQuadrature
     resolution_tolerance: float | None
+    frame: str
+    unresolved_error: bool
+    accuracy: FourierAccuracySpec
     def __init__(
         self,
         band_limit: int = 10,
@@ -596,6 +600,7 @@ class RunConfig:
     fourier_spec: FourierSpec
     brute_force: BruteForceOptions | None
     monte_carlo: MonteCarloOptions | None
+    exact: bool
     gaussian_first_order: bool
     gaussian_second_order: bool
     threads: int
@@ -604,6 +609,8 @@ class RunConfig:
     orientation: OrientationGridSpec | None
     full: FullGridSpec | None
     outputs: OutputSpec
+    queries: QuerySpec | None
+    limits: ResourceLimits
     def __init__(self) -> None: ...
 
 class RunResult:
@@ -618,6 +625,12 @@ class RunResult:
     @property
     def findings(self) -> list[dict[str, Any]]: ...
     def density(self, method: str, grid: str) -> GridDensity: ...
+    # Attached by kinerr.results (pure Python):
+    @property
+    def queries(self) -> Any: ...
+    @property
+    def error_estimate(self) -> dict[str, Any] | None: ...
+    def report(self) -> dict[str, Any]: ...
 
 def parse_run_config(yaml_text: str, source: str = "<string>") -> RunConfig: ...
 def load_run_config(path: _PathLike) -> RunConfig: ...
@@ -627,3 +640,140 @@ def execute_run(config: RunConfig) -> RunResult: ...
 def compare_methods(result: RunResult) -> dict[str, Any]: ...
 def format_summary(result: RunResult) -> str: ...
 def write_run_outputs(result: RunResult, directory: _PathLike) -> None: ...
+
+class DiscAnswer:
+    """P(|x - x0| < eps)."""
+
+    @property
+    def eps(self) -> float: ...
+    @property
+    def probability(self) -> float: ...
+
+class JointAnswer:
+    """P(|x - x0| < eps, |theta - theta0| < delta)."""
+
+    @property
+    def eps(self) -> float: ...
+    @property
+    def delta(self) -> float: ...
+    @property
+    def probability(self) -> float: ...
+    @property
+    def period(self) -> float: ...
+    @property
+    def frequencies(self) -> int: ...
+    @property
+    def truncation(self) -> float: ...
+
+class RadiusAnswer:
+    """The radius about x0 holding a probability."""
+
+    @property
+    def probability(self) -> float: ...
+    @property
+    def radius(self) -> float: ...
+
+class HdrAnswer:
+    """A highest-density region."""
+
+    @property
+    def probability(self) -> float: ...
+    @property
+    def level(self) -> float: ...
+    @property
+    def area(self) -> float: ...
+    @property
+    def mass(self) -> float: ...
+    @property
+    def cells(self) -> int: ...
+
+class MomentAnswer:
+    """Mean, covariance and circular orientation moment."""
+
+    @property
+    def radius(self) -> float: ...
+    @property
+    def mass(self) -> float: ...
+    @property
+    def mean(self) -> _FloatArray: ...
+    @property
+    def covariance(self) -> _FloatArray: ...
+    @property
+    def orientation(self) -> complex: ...
+
+class QueryAnswers:
+    """The queries answered from the Fourier transform."""
+
+    @property
+    def disc(self) -> list[DiscAnswer]: ...
+    @property
+    def joint(self) -> list[JointAnswer]: ...
+    @property
+    def radii(self) -> list[RadiusAnswer]: ...
+    @property
+    def hdr(self) -> list[HdrAnswer]: ...
+    @property
+    def moments(self) -> MomentAnswer: ...
+    @property
+    def hdr_grid(self) -> GridDensity: ...
+    @property
+    def hdr_origin(self) -> _FloatArray: ...
+    @property
+    def frame(self) -> SE2: ...
+    @property
+    def target_local(self) -> _FloatArray: ...
+    @property
+    def seconds(self) -> float: ...
+    @property
+    def warnings(self) -> list[str]: ...
+
+class QueryMonteCarlo:
+    """The queries' Monte Carlo counterparts ({value, standard_error} dicts)."""
+
+    @property
+    def disc(self) -> list[dict[str, float]]: ...
+    @property
+    def joint(self) -> list[dict[str, float]]: ...
+    @property
+    def radii(self) -> list[dict[str, float]]: ...
+    @property
+    def hdr(self) -> list[dict[str, float]]: ...
+    @property
+    def samples(self) -> int: ...
+    @property
+    def seed(self) -> int: ...
+    @property
+    def seconds(self) -> float: ...
+
+def nominal_arm(chain: SE2Chain) -> list[tuple[float, float]]: ...
+
+class FourierAccuracySpec:
+    """fourier.tolerance / p_max / options of the accurate path."""
+
+    tolerance: float | None
+    p_max: float | None
+    singular_terms: bool
+    clamp_support: bool
+    nonnegative: bool
+    @property
+    def has_window(self) -> bool: ...
+    def __init__(self) -> None: ...
+
+class ResourceLimits:
+    """limits: memory and time."""
+
+    max_memory_bytes: float
+    max_seconds: float
+    def __init__(self) -> None: ...
+
+class QuerySpec:
+    """queries of a RunConfig."""
+
+    target: SE2
+    eps: list[float]
+    delta: list[float]
+    radius_probabilities: list[float]
+    hdr_probabilities: list[float]
+    moments: bool
+    hdr_grid_count: int
+    def __init__(self) -> None: ...
