@@ -20,6 +20,7 @@ add_library(kinerr
   se2/synthesis.cpp
   se2/exact.cpp
   se2/accuracy.cpp
+  se2/error_control.cpp
   se2/resolution.cpp
   se2/diagnostics.cpp
   se2/gaussian.cpp

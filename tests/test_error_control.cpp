@@ -4,13 +4,15 @@
 // below it.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <numbers>
+#include <string>
 #include <vector>
 
-#include "kinerr/core/errors.hpp"
 #include "kinerr/circle/joint_error_families.hpp"
+#include "kinerr/core/errors.hpp"
 #include "kinerr/se2/accuracy.hpp"
 #include "kinerr/se2/exact.hpp"
 #include "kinerr/se2/link_error.hpp"
@@ -110,6 +112,63 @@ TEST(ErrorControl, RefusesToleranceOutOfRange) {
   AccuracyOptions bad;
   bad.p_max = -1.0;
   EXPECT_THROW(SE2AccuratePosition(kinerr::paper_chain(0.1, 3), bad), kinerr::InvalidInput);
+}
+
+// ----- joint densities with jumps and heavy tails ---------------------------------------------
+// Issue 12's arms: the harmonics of a uniform backlash fall like 1/n, so no band limit truncates
+// them to 1e-3; before, the p_max search ran for minutes and missed the tolerance by 10x.
+
+SE2Chain backlash_2r() {  // 0.6 m at 25 deg, von Mises 4 deg; 0.4 m at 50 deg, backlash 6 deg
+  SE2Chain chain;
+  chain.links = {{0.6, 25 * deg, std::make_shared<kinerr::VonMises>(1.0 / (4 * deg * 4 * deg))},
+                 {0.4, 50 * deg, std::make_shared<kinerr::UniformBacklash>(6 * deg)}};
+  return chain;
+}
+
+TEST(ErrorControl, JumpsInTwoAndThreeJointChainsTakeTheExactRoute) {
+  SE2Chain workspace;  // uniform 120 deg, uniform 90 deg at 45 deg, wrapped normal 10 deg
+  workspace.links = {{0.5, 0.0, std::make_shared<kinerr::UniformBacklash>(120 * deg)},
+                     {0.4, 45 * deg, std::make_shared<kinerr::UniformBacklash>(90 * deg)},
+                     {0.2, 0.0, wn(10)}};
+  for (const SE2Chain& chain : {backlash_2r(), workspace}) {
+    const kinerr::ControlledPosition result = kinerr::controlled_position(chain, 1e-3);
+    const auto& res = result.resolution;
+    EXPECT_EQ(res.method, "exact");
+    ASSERT_NE(result.exact, nullptr);
+    EXPECT_EQ(result.density, nullptr);
+    EXPECT_TRUE(res.reached);
+    EXPECT_DOUBLE_EQ(res.error_estimate, kinerr::kExactEstimate);
+    EXPECT_GT(res.angular_bound, 1e-4);  // why the Fourier route was not taken
+    // The route's density is the exact reference (se2/exact.hpp, tested against Monte Carlo in
+    // test_exact): the same values as a reference built here.
+    const SE2ExactDensity reference(chain);
+    for (double x : {0.3, 0.55, 0.8})
+      EXPECT_DOUBLE_EQ(result.exact->position(x, 0.5 * x), reference.position(x, 0.5 * x));
+  }
+}
+
+TEST(ErrorControl, CappedBandWithoutAnExactDensitySaysWhy) {
+  // Issue 12's 4R arm: a backlash, a wrapped Cauchy and a mixture; no exact density (4 joints).
+  SE2Chain chain;
+  chain.base = SE2(0.1, -0.2, 15 * deg);
+  chain.tool = SE2(0.05, 0.02, 0.0);
+  chain.links = {
+      {0.5, 40 * deg, std::make_shared<kinerr::VonMises>(1.0 / (6 * deg * 6 * deg))},
+      {0.4, -60 * deg, std::make_shared<kinerr::UniformBacklash>(10 * deg)},
+      {0.3, 80 * deg,
+       std::make_shared<kinerr::WrappedCauchy>(kinerr::WrappedCauchy::from_scale(2 * deg))},
+      {0.2, 25 * deg, wn(3)}};
+  const kinerr::ControlledPosition result = kinerr::controlled_position(chain, 1e-3);
+  const auto& res = result.resolution;
+  EXPECT_EQ(res.method, "fourier");
+  ASSERT_NE(result.density, nullptr);
+  EXPECT_FALSE(res.reached);
+  EXPECT_EQ(res.options.band_limit, kinerr::kToleranceMaxBand);
+  EXPECT_NE(res.reason.find("links[1].joint_error"), std::string::npos) << res.reason;
+  // One step only (no p_max can help), and the estimate carries the angular bound.
+  EXPECT_EQ(res.rationale["steps"].size(), 1u);
+  EXPECT_GE(res.error_estimate, res.angular_bound);
+  EXPECT_LE(res.angular_bound, 2.0);
 }
 
 }  // namespace

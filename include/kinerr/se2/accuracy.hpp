@@ -227,12 +227,20 @@ GridDensity clip_and_renormalise(const GridDensity& density);
 /// What a tolerance-driven run chose and how large it estimates its L1 error to be.
 struct ControlledResolution {
   AccuracyOptions options;
-  /// Estimated int |p_fourier - p| dx dy over the plane: kSafety x the L1 distance to the run at
-  /// twice p_max, plus the angular truncation bound.
+  /// "fourier" (SE2AccuratePosition with `options`) or "exact" (SE2ExactDensity: the chain has
+  /// two or three position joints and joint models whose harmonics decay too slowly for the
+  /// Fourier band limit, i.e. densities with jumps or heavy tails; docs/accuracy.md).
+  std::string method = "fourier";
+  /// Estimated int |p_result - p| dx dy over the plane: fourier: kErrorEstimateSafety x the L1
+  /// distance to the run at twice p_max, plus the angular truncation bound when the band limit
+  /// is capped; exact: the exact density's quadrature accuracy (kExactEstimate).
   double error_estimate = 0.0;
-  double angular_bound = 0.0;  ///< sum over joints of sum_{|n| > M} |c_n| (a bound)
-  bool reached = false;        ///< error_estimate <= tolerance
-  nlohmann::json rationale;    ///< every step of the search
+  /// sum over joints of min(sum_{|n| > M} |c_n|, sqrt(sum_{|n| > M} |c_n|^2)), at most 2: a bound
+  /// on the L1 distance between each joint density and its band-limited series.
+  double angular_bound = 0.0;
+  bool reached = false;  ///< error_estimate <= tolerance
+  std::string reason;    ///< why the tolerance was not reached (empty if it was)
+  nlohmann::json rationale;  ///< every step of the search
 };
 
 /// Factor between the L1 distance of runs at p_max and 2 p_max and the error estimate of the
@@ -240,18 +248,28 @@ struct ControlledResolution {
 /// a >= 0.4 (an inverse-square-root boundary) and overestimates spectrally converging cases
 /// by at most 5x.
 inline constexpr double kErrorEstimateSafety = 5.0;
+/// Error estimate of the exact route: 1000 x its quadrature's relative tolerance (1e-11).
+inline constexpr double kExactEstimate = 1e-8;
 
 /// Chooses the band limit (from the decay of the joints' coefficients), the window (exponential)
 /// and p_max (from the boundary term's type, then doubled until the estimate meets the tolerance
-/// or max_p_max is reached) for an L1 tolerance on the position density.
+/// or max_p_max is reached) for an L1 tolerance on the position density. When the joints'
+/// harmonics cannot be truncated within the tolerance at the largest band limit
+/// (kToleranceMaxBand), a chain with an exact density takes the exact route; any other chain
+/// stops after one step and says why (reason).
 /// @throws InvalidInput if tolerance is not in [1e-10, 0.5] or max_p_max is not > 0.
 ControlledResolution choose_resolution_for_tolerance(const SE2Chain& chain, double tolerance,
                                                      double max_p_max = 20000.0);
 
-/// The density chosen by choose_resolution_for_tolerance() together with its estimate.
+/// Largest band limit the tolerance mode uses (rows of (2M+1) entries per p-node).
+inline constexpr int kToleranceMaxBand = 160;
+
+/// The density chosen by choose_resolution_for_tolerance() together with its estimate: `density`
+/// for method "fourier", `exact` for method "exact" (the other one is null).
 struct ControlledPosition {
   ControlledResolution resolution;
   std::shared_ptr<const SE2AccuratePosition> density;
+  std::shared_ptr<const SE2ExactDensity> exact;
 };
 ControlledPosition controlled_position(const SE2Chain& chain, double tolerance,
                                        double max_p_max = 20000.0);
