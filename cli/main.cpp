@@ -15,6 +15,7 @@
 #include "kinerr/app/io.hpp"
 #include "kinerr/app/plot.hpp"
 #include "kinerr/app/run.hpp"
+#include "kinerr/app/sweep.hpp"
 #include "kinerr/se2/exact.hpp"
 #include "progress_bar.hpp"
 
@@ -189,6 +190,56 @@ int run_config(const std::filesystem::path& config_path, const std::filesystem::
   return 0;
 }
 
+/// `kinerr sweep` / `kinerr merge` (docs/scale-out.md): --shard I/N computes one shard; --shards N
+/// computes the missing or unfinished shards of N and merges; neither: one pass, no shard files.
+int run_sweep_command(const std::filesystem::path& config_path, const std::filesystem::path& out_dir,
+                      const std::string& shard, std::size_t shards, bool merge_only) {
+  const kinerr::SweepConfig config = kinerr::load_sweep_config(config_path);
+  prepare_output_directory(out_dir);
+  const std::size_t poses = config.sweep.poses.size();
+  kinerr_cli::ProgressBar bar(flags.progress, {});
+  if (!shard.empty()) {
+    const auto [index, count] = kinerr::parse_shard(shard);
+    const auto range = kinerr::shard_range(poses, index, count);
+    const auto path = kinerr::shard_path(out_dir, config, range);
+    if (kinerr::read_finished_shard(path, config, range)) {
+      std::cout << "shard " << shard << " already finished: " << path.string() << "\n";
+      return 0;
+    }
+    kinerr::write_shard(path, config, range, kinerr::run_sweep(config, range, bar.callback()));
+    std::cout << "shard " << shard << " (" << range.last - range.first << " poses) written to " << path.string() << "\n";
+    return 0;
+  }
+  kinerr::SweepTable table;
+  if (shards == 0 && !merge_only) {
+    table = kinerr::run_sweep(config, kinerr::shard_range(poses, 1, 1), bar.callback());
+  } else {
+    if (shards == 0) throw kinerr::InvalidInput("--shards", "merge needs the shard count N");
+    std::vector<kinerr::SweepTable> parts;
+    for (std::size_t i = 1; i <= shards; ++i) {
+      const auto range = kinerr::shard_range(poses, i, shards);
+      const auto path = kinerr::shard_path(out_dir, config, range);
+      auto part = kinerr::read_finished_shard(path, config, range);
+      if (!part && merge_only)
+        throw kinerr::InvalidInput("--shards", "shard " + std::to_string(i) + "/" + std::to_string(shards) +
+                                                   " is missing or unfinished: " + path.string());
+      if (!part) {
+        part = kinerr::run_sweep(config, range, bar.callback());
+        kinerr::write_shard(path, config, range, *part);
+      } else if (!merge_only) {
+        std::cerr << "kinerr: reusing finished shard " << path.string() << "\n";
+      }
+      parts.push_back(std::move(*part));
+    }
+    table = kinerr::merge_tables(parts, poses);
+  }
+  kinerr::write_sweep_outputs(config, table, out_dir);
+  const std::size_t worst = kinerr::worst_pose(config, table);
+  std::cout << config.run.name << ": " << table.rows << " poses, worst pose " << worst << "; outputs written to "
+            << out_dir.string() << "\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -203,8 +254,19 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "Run a configuration file (YAML)");
   run->add_option("config", config_path, "configuration file")->required();
   run->add_option("--out", out_dir, "output directory")->capture_default_str();
+  auto* sweep = app.add_subcommand("sweep", "Evaluate a configuration's queries over its sweep poses");
+  auto* merge = app.add_subcommand("merge", "Join the finished shards of `kinerr sweep --shard I/N`");
+  std::string shard;
+  std::size_t shards = 0;
+  for (CLI::App* sub : {sweep, merge}) {
+    sub->add_option("config", config_path, "configuration file with a sweep section")->required();
+    sub->add_option("--out", out_dir, "output directory (shards and results)")->capture_default_str();
+    sub->add_option("--shards", shards, "N: run (sweep) or join (merge) shards 1..N, reusing finished ones");
+  }
+  sweep->add_option("--shard", shard, "I/N: compute only the I-th of N shards (1-based)")->excludes("--shards");
+  merge->get_option("--shards")->required();
   std::string progress_mode = "auto";
-  for (CLI::App* sub : {paper, run}) {
+  for (CLI::App* sub : {paper, run, sweep}) {
     sub->add_option("--progress", progress_mode,
                     "progress bars on stderr: auto (for tasks estimated or running beyond 2 s), always, never")
         ->check(CLI::IsMember({"auto", "always", "never"}))
@@ -222,9 +284,10 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help
-    if (argc >= 2 && argv[1][0] != '-' && std::string(argv[1]) != "paper" && std::string(argv[1]) != "run") {
+    if (argc >= 2 && argv[1][0] != '-' && std::string(argv[1]) != "paper" && std::string(argv[1]) != "run" &&
+        std::string(argv[1]) != "sweep" && std::string(argv[1]) != "merge") {
       // CLI11 would only say that a subcommand is required.
-      std::cerr << "kinerr: " << one_line(std::string("unknown command '") + argv[1]) << "' (expected: paper, run)\n";
+      std::cerr << "kinerr: " << one_line(std::string("unknown command '") + argv[1]) << "' (expected: paper, run, sweep, merge)\n";
       return kExitBadInput;
     }
     // One line, like every other bad input: CLI11's own report spans two.
@@ -239,6 +302,7 @@ int main(int argc, char** argv) {
       prepare_output_directory(out_dir);
       return run_paper(out_dir);
     }
+    if (*sweep || *merge) return run_sweep_command(config_path, out_dir, shard, shards, bool(*merge));
     return run_config(config_path, out_dir);
   } catch (const kinerr::ConfigError& e) {
     std::cerr << "kinerr: " << one_line(e.what()) << "\n";

@@ -57,6 +57,7 @@ add_library(kinerr_app
   app/run.cpp
   app/io.cpp
   app/plot.cpp
+  app/sweep.cpp
 )
 add_library(kinerr::app ALIAS kinerr_app)
 set_target_properties(kinerr_app PROPERTIES EXPORT_NAME app POSITION_INDEPENDENT_CODE ON)
