@@ -306,22 +306,29 @@ SweepTable run_sweep(const SweepConfig& config, const ShardRange& range,
   const std::size_t width = table.columns.size();
   table.values.assign(table.rows * width, 0.0);
   // The plan's Bessel cache is keyed by translation length and filled lazily without locking
-  // (se2/spectrum.hpp), and every pose shifts to its own target: a plan per pose keeps memory
-  // bounded, and the poses run one after another with the plan's own node loop in parallel.
+  // (se2/spectrum.hpp), so the poses run one after another with the plan's own node loop in
+  // parallel. The link lengths' tables are shared by the poses of a block of kPlanBlock (by
+  // absolute pose index); each pose adds one table for its target shift, so a fresh plan per
+  // block keeps memory bounded. Cached tables are pure functions of the length: the block
+  // boundaries do not change any number.
+  constexpr std::size_t kPlanBlock = 64;
   const bool tool_frame = run.fourier_spec.frame == "tool";
   const double to_angle = 1.0 / angle_factor(run);
   const int threads = resolve_threads(run.threads);
   ProgressTracker tracker(progress, "sweep", table.rows);
+  std::optional<SE2SpectrumPlan> plan;
   for (std::size_t r = 0; r < table.rows; ++r) {
-    SE2SpectrumPlan plan(run.fourier_spec.band_limit, run.fourier_spec.quadrature);
-    plan.set_threads(threads);
+    if (!plan || (range.first + r) % kPlanBlock == 0) {
+      plan.emplace(run.fourier_spec.band_limit, run.fourier_spec.quadrature);
+      plan->set_threads(threads);
+    }
     const std::size_t pose = range.first + r;
     const std::vector<double>& angles = config.sweep.poses[pose];
     const SE2Chain chain = chain_at_pose(run.chain, angles);
     const PoseModel model = tool_frame ? tool_frame_model(chain) : base_frame_model(chain);
     QuerySpec spec = *run.queries;
     if (!config.sweep.fixed_target) spec.target = chain.nominal_end_pose();
-    const QueryAnswers a = answer_queries(plan, model, spec);
+    const QueryAnswers a = answer_queries(*plan, model, spec);
     double* row = &table.values[r * width];
     std::size_t c = 0;
     row[c++] = double(pose);
