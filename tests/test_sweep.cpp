@@ -103,18 +103,25 @@ TEST(SweepShards, RangesTileThePosesInOrder) {
         << bad;
 }
 
-// Every pose's disc probabilities and radii against Monte Carlo at that pose (independent draws
-// from the pose's own factor list). z = (Fourier - MC) / SE with binomial standard errors; the
-// family-wise limit is Bonferroni over all comparisons at total two-sided level 1e-3.
-TEST(Sweep, PerPoseAnswersAgreeWithMonteCarlo) {
-  const auto config = parse_sweep_config(
-      config_text("sweep: {list: [[0, 0, 0], [0, 90, -45], [30, 150, 150], [0, -120, 60]]}\n"),
-      "t");
+// Every pose's disc probabilities, joint (disc x orientation window) probabilities and radii
+// against Monte Carlo at that pose (independent draws from the pose's own base-frame factor
+// list), in the base frame (the only one a sweep computes). z = (Fourier - MC) / SE with binomial
+// standard errors; the family-wise limit is Bonferroni over all comparisons of a frame at two-sided
+// level 1e-3.
+class SweepMonteCarlo : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(SweepMonteCarlo, PerPoseAnswersAgree) {
+  std::string text =
+      config_text("sweep: {list: [[0, 0, 0], [0, 90, -45], [30, 150, 150], [0, -120, 60]]}\n");
+  text.replace(text.find("hdr: []"), 7, "hdr: [], delta: [20]");
+  text.replace(text.find("fourier:\n"), 9, std::string("fourier:\n  frame: ") + GetParam() + "\n");
+  const auto config = parse_sweep_config(text, "t");
+  ASSERT_EQ(config.run.fourier_spec.frame, GetParam());
   const auto table = run_sweep(config, shard_range(config.sweep.poses.size(), 1, 1));
   ASSERT_EQ(table.rows, 4u);
   MonteCarloOptions mc;
   mc.samples = 400'000;
-  const std::size_t comparisons = table.rows * 4;  // 2 eps + 2 radii per pose
+  const std::size_t comparisons = table.rows * 6;  // 2 eps, 2 joint, 2 radii per pose
   const double limit = boost::math::quantile(
       boost::math::complement(boost::math::normal(), 1e-3 / (2.0 * comparisons)));
   for (std::size_t r = 0; r < table.rows; ++r) {
@@ -125,6 +132,7 @@ TEST(Sweep, PerPoseAnswersAgreeWithMonteCarlo) {
     const QueryAnswers answers = answer_queries(plan, base_frame_model(chain), spec);
     // The table holds exactly these answers.
     EXPECT_EQ(table.at(r, table.column("p_eps_0.25")), answers.disc[0].probability);
+    EXPECT_EQ(table.at(r, table.column("p_eps_0.5_delta_20")), answers.joint[1].probability);
     EXPECT_EQ(table.at(r, table.column("radius_0.99")), answers.radii[1].radius);
     EXPECT_NEAR(table.at(r, table.column("x0")), spec.target.x(), 1e-15);
     EXPECT_EQ(table.at(r, table.column("warnings")), 0.0);
@@ -134,11 +142,26 @@ TEST(Sweep, PerPoseAnswersAgreeWithMonteCarlo) {
       EXPECT_LT(std::abs(answers.disc[i].probability - m.disc[i].value),
                 limit * m.disc[i].standard_error)
           << "pose " << r << " eps " << spec.eps[i];
+      EXPECT_LT(std::abs(answers.joint[i].probability - m.joint[i].value),
+                limit * m.joint[i].standard_error)
+          << "pose " << r << " joint " << i;
       // P(|x - x0| < Fourier radius for probability q) must be q.
       EXPECT_LT(std::abs(spec.radius_probabilities[i] - m.radii[i].value),
                 limit * m.radii[i].standard_error)
           << "pose " << r << " radius " << spec.radius_probabilities[i];
     }
+  }
+}
+INSTANTIATE_TEST_SUITE_P(Frames, SweepMonteCarlo, ::testing::Values("base"));
+
+TEST(SweepConfig, ToolFrameIsRefused) {
+  std::string text = config_text("sweep: {list: [[0, 0, 0]]}\n");
+  text.replace(text.find("fourier:\n"), 9, "fourier:\n  frame: tool\n");
+  try {
+    parse_sweep_config(text, "t");
+    ADD_FAILURE() << "accepted frame: tool";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "fourier.frame");
   }
 }
 
@@ -208,6 +231,31 @@ TEST_F(SweepFiles, HalfWrittenCorruptOrStaleShardsAreNotFinished) {
   edited.text_hash ^= 1;  // written for another configuration text
   EXPECT_FALSE(read_finished_shard(path, edited, range));
   EXPECT_TRUE(read_finished_shard(path, config, range));
+}
+
+TEST_F(SweepFiles, CsvPosesAndAFixedTarget) {
+  std::ofstream(dir / "poses.csv") << "# nominal angles\nq1,q2,q3\n0,0,0\n10,20,30\n";
+  std::string text = config_text("sweep: {csv: poses.csv}\n");
+  text.replace(text.find("hdr: []"), 7, "hdr: [], target: {x: 1.5, y: 0.5}");
+  std::ofstream(dir / "c.yaml") << text;
+  const SweepConfig c = load_sweep_config(dir / "c.yaml");
+  ASSERT_EQ(c.sweep.poses.size(), 2u);
+  EXPECT_EQ(c.sweep.kind, "csv");
+  EXPECT_DOUBLE_EQ(c.sweep.poses[1][2], 30 * kDeg);
+  EXPECT_TRUE(c.sweep.fixed_target);
+  const SweepTable t = run_sweep(c, shard_range(2, 1, 1));
+  for (std::size_t r = 0; r < 2; ++r) {
+    EXPECT_EQ(t.at(r, t.column("x0")), 1.5);
+    EXPECT_EQ(t.at(r, t.column("y0")), 0.5);
+  }
+  // At the straight pose the target is 1.5 from the nominal tool point (3, 0): P(eps 0.25) is
+  // smaller than about the tool point.
+  QuerySpec spec = *c.run.queries;
+  spec.target = chain_at_pose(c.run.chain, c.sweep.poses[0]).nominal_end_pose();
+  SE2SpectrumPlan plan(c.run.fourier_spec.band_limit, c.run.fourier_spec.quadrature);
+  const QueryAnswers own =
+      answer_queries(plan, base_frame_model(chain_at_pose(c.run.chain, c.sweep.poses[0])), spec);
+  EXPECT_LT(t.at(0, t.column("p_eps_0.25")), own.disc[0].probability);
 }
 
 }  // namespace

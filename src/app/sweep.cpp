@@ -219,6 +219,8 @@ SweepConfig parse_with_directory(const std::string& yaml_text, const std::string
     throw ConfigError(
         source, "fourier.resolution",
         "a sweep shares one plan: give band_limit and p_grid (the resolution of the longest pose)");
+  if (config.run.fourier_spec.frame != "base")  // not checked against Monte Carlo in a sweep
+    throw ConfigError(source, "fourier.frame", "a sweep computes in the base frame only");
   config.sweep = parse_sweep_section(sweep, config.run, source, directory);
   config.sweep.fixed_target = fixed_target;
   return config;
@@ -312,7 +314,6 @@ SweepTable run_sweep(const SweepConfig& config, const ShardRange& range,
   // block keeps memory bounded. Cached tables are pure functions of the length: the block
   // boundaries do not change any number.
   constexpr std::size_t kPlanBlock = 64;
-  const bool tool_frame = run.fourier_spec.frame == "tool";
   const double to_angle = 1.0 / angle_factor(run);
   const int threads = resolve_threads(run.threads);
   ProgressTracker tracker(progress, "sweep", table.rows);
@@ -325,7 +326,7 @@ SweepTable run_sweep(const SweepConfig& config, const ShardRange& range,
     const std::size_t pose = range.first + r;
     const std::vector<double>& angles = config.sweep.poses[pose];
     const SE2Chain chain = chain_at_pose(run.chain, angles);
-    const PoseModel model = tool_frame ? tool_frame_model(chain) : base_frame_model(chain);
+    const PoseModel model = base_frame_model(chain);
     QuerySpec spec = *run.queries;
     if (!config.sweep.fixed_target) spec.target = chain.nominal_end_pose();
     const QueryAnswers a = answer_queries(*plan, model, spec);
