@@ -15,6 +15,7 @@
 #include "kinerr/app/sweep.hpp"
 #include "kinerr/core/errors.hpp"
 #include "kinerr/se2/queries.hpp"
+#include "kinerr/se2/factorize.hpp"
 #include "kinerr/se2/spectrum.hpp"
 
 namespace kinerr {
