@@ -1,5 +1,6 @@
 // kinerr command-line tool. Library exceptions are turned into a one-line message and an exit
-// code here, once: 2 for bad input (configuration, parameters, limits), 1 for anything else.
+// code here, once: 2 for bad input (configuration, parameters, limits), 3 for a run whose
+// cross-check disagrees under fourier.unresolved: error, 1 for anything else.
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
@@ -186,6 +187,10 @@ int run_config(const std::filesystem::path& config_path, const std::filesystem::
     std::cerr << "kinerr: " << kinerr::to_string(f.severity) << ": " << f.to_string() << "\n";
   kinerr::write_run_outputs(result, out_dir);
   std::cout << kinerr::format_summary(result) << "outputs written to " << out_dir.string() << "\n";
+  if (result.refused()) {
+    std::cerr << "kinerr: the Fourier results disagree with Monte Carlo (fourier.unresolved: error)\n";
+    return kinerr::kExitDisagreement;
+  }
   return 0;
 }
 

@@ -55,6 +55,8 @@ add_library(kinerr_app
   app/config.cpp
   app/resources.cpp
   app/run.cpp
+  app/fourier_setup.cpp
+  app/cross_check.cpp
   app/io.cpp
   app/plot.cpp
 )

@@ -722,11 +722,11 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
   const Field grids = top.required("grids");
   grids.expect_map({"cartesian", "polar", "orientation", "full"});
   if (const Field c = grids.child("cartesian"); c.present()) {
-    c.expect_map({"x", "y", "count", "x_count", "y_count"});
+    c.expect_map({"x", "y", "count", "x_count", "y_count", "values"});
     config.cartesian = parse_plane(c);
   }
   if (const Field p = grids.child("polar"); p.present()) {
-    p.expect_map({"r_max", "r_count", "phi_count"});
+    p.expect_map({"r_max", "r_count", "phi_count", "values"});
     PolarGridSpec spec;
     spec.r_max = p.required("r_max").positive();
     spec.r_count = static_cast<std::size_t>(p.required("r_count").integer(1, 100000));
@@ -734,7 +734,7 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     config.polar = spec;
   }
   if (const Field o = grids.child("orientation"); o.present()) {
-    o.expect_map({"count", "range"});
+    o.expect_map({"count", "range", "values"});
     config.orientation = OrientationGridSpec{static_cast<std::size_t>(o.required("count").integer(1, 1000000)), std::nullopt};
     if (const Field r = o.child("range"); r.present()) {
       const auto [lo, hi] = r.interval();
@@ -749,6 +749,9 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
     spec.theta_count = static_cast<std::size_t>(g.required("theta_count").integer(1, 100000));
     config.full = spec;
   }
+  for (const char* name : {"cartesian", "polar", "orientation"})  // grids.NAME.values
+    if (const Field v = grids.child(name).child("values"); grids.child(name).present() && v.present())
+      if (v.choice({"point", "cell_average"}) == "cell_average") config.cell_average_grids.insert(name);
   if (!config.cartesian && !config.polar && !config.orientation && !config.full)
     grids.fail("names no grid (cartesian, polar, orientation, full)");
 

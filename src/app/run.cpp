@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "kinerr/core/errors.hpp"
+#include "kinerr/app/fourier_setup.hpp"
 #include "kinerr/app/io.hpp"
 #include "kinerr/app/plot.hpp"
 #include "kinerr/app/resources.hpp"
@@ -84,6 +85,39 @@ void report_findings(RunResult& result, const std::vector<ResolutionFinding>& fi
   }
 }
 
+/// The accurate path's position densities (modes p_max and tolerance) from the setup's density
+/// or options; the tolerance estimate goes into each density's parameters.
+nlohmann::json error_estimate_json(const FourierSetup& setup) {
+  if (!setup.control) return nullptr;
+  const ControlledResolution& res = *setup.control;
+  return {{"l1", res.error_estimate},
+          {"tolerance", res.rationale["tolerance"]},
+          {"reached", res.reached},
+          {"meaning", "estimated int |p_fourier - p| dx dy over the plane (before any clipping)"},
+          {"rationale", res.rationale}};
+}
+
+void accurate_densities(const FourierSetup& setup,
+                                  const std::map<std::string, GridDensity>& grids,
+                                  std::map<std::string, GridDensity>& out) {
+  const std::shared_ptr<const SE2AccuratePosition>& density = setup.controlled_density;
+  const nlohmann::json estimate = error_estimate_json(setup);
+  for (const char* name : {"cartesian", "polar"}) {
+    const auto it = grids.find(name);
+    if (it == grids.end()) continue;
+    GridDensity d = density->on_grid(it->second);
+    if (!estimate.is_null()) d.parameters["error_estimate"] = estimate;
+    if (setup.nonnegative) d = clip_and_renormalise(d);
+    out[name] = std::move(d);
+  }
+}
+
+nlohmann::json accurate_summary(const FourierSetup& setup) {
+  nlohmann::json summary{{"accuracy", setup.controlled_density->describe()}};
+  if (setup.control) summary["error_estimate"] = error_estimate_json(setup);
+  return summary;
+}
+
 }  // namespace
 
 std::map<std::string, GridDensity> make_grids(const RunConfig& config) {
@@ -118,171 +152,266 @@ std::map<std::string, GridDensity> make_grids(const RunConfig& config) {
 
 RunResult execute_run(const RunConfig& config) { return execute_run(config, ProgressCallback()); }
 
+namespace {
+
+using StageTracker = std::unique_ptr<ProgressTracker>;
+
+/// The Fourier densities on `grids` from the setup (point values).
+std::map<std::string, GridDensity> fourier_densities(const RunConfig& config, const FourierSetup& setup,
+                                                     const SE2SpectrumPlan& plan,
+                                                     const std::map<std::string, GridDensity>& grids) {
+  std::map<std::string, GridDensity> out;
+  const PoseModel& model = setup.model;
+  const auto factors = factorize(config.chain);
+  if (setup.tool_frame) model_densities(plan, model, grids, out);
+  if (!setup.tool_frame && setup.accurate) {
+    // fourier.tolerance / p_max: the accurate position path (se2/accuracy.hpp).
+    accurate_densities(setup, grids, out);
+  } else if (!setup.tool_frame && (grids.count("polar") || grids.count("cartesian"))) {
+    const Eigen::MatrixXcd row = plan.position_row(factors);
+    if (grids.count("polar")) out["polar"] = SE2PolarSynthesis(plan, grids.at("polar")).execute(row);
+    if (grids.count("cartesian")) {
+      const SE2PositionDensity density(plan, row, max_corner_radius(grids.at("cartesian")));
+      out["cartesian"] = density.on_grid(grids.at("cartesian"));
+      out["cartesian"].parameters["radial_interpolation"] = {
+          {"order", SE2RadialTable::kInterpolationOrder},
+          {"step_times_p_max", SE2RadialTable::kStepTimesPmax}};
+    }
+  }
+  if (!setup.tool_frame && grids.count("orientation"))
+    out["orientation"] = orientation_marginal(plan.orientation_coefficients(factors), grids.at("orientation"));
+  if (!setup.tool_frame && grids.count("full"))
+    out["full"] = full_density(plan, plan.full_spectrum(factors), grids.at("full"));
+  if (setup.nonnegative && !setup.accurate)
+    for (const char* name : {"cartesian", "polar"})
+      if (out.count(name)) out[name] = clip_and_renormalise(out[name]);
+  return out;
+}
+
+/// Cell averages of a density on `grid` from point values on refined grids: each cell split into
+/// s^d sub-cells (s = 2 and 4 per axis), the measure-weighted mean of their midpoint values,
+/// Richardson-extrapolated (4 A_4 - A_2) / 3 to cancel the h^2 term of the midpoint rule
+/// (docs/conventions.md, "Cell averages").
+template <class Evaluate>
+GridDensity cell_averages(const GridDensity& grid, Evaluate&& evaluate) {
+  auto averaged = [&](std::size_t s) {
+    GridDensity fine = grid;
+    for (Axis& a : fine.axes) {
+      a.start -= 0.5 * a.step * (1.0 - 1.0 / static_cast<double>(s));
+      a.step /= static_cast<double>(s);
+      a.count *= s;
+    }
+    fine.allocate();
+    const GridDensity values = evaluate(fine);
+    GridDensity coarse = grid;
+    coarse.allocate();
+    std::vector<double> measure(coarse.values.size(), 0.0);
+    const std::size_t d = grid.axes.size();
+    std::vector<std::size_t> idx(d);
+    for (std::size_t i = 0; i < values.values.size(); ++i) {
+      std::size_t rest = i, flat = 0;
+      for (std::size_t k = d; k-- > 0;) {  // row-major, last axis fastest
+        idx[k] = rest % fine.axes[k].count / s;
+        rest /= fine.axes[k].count;
+      }
+      for (std::size_t k = 0; k < d; ++k) flat = flat * grid.axes[k].count + idx[k];
+      const double m = values.cell_measure(i);
+      coarse.values[flat] += values.values[i] * m;
+      measure[flat] += m;
+    }
+    for (std::size_t i = 0; i < coarse.values.size(); ++i)
+      coarse.values[i] = measure[i] > 0.0 ? coarse.values[i] / measure[i] : 0.0;
+    return coarse;
+  };
+  const GridDensity a2 = averaged(2), a4 = averaged(4);
+  GridDensity out = a4;
+  for (std::size_t i = 0; i < out.values.size(); ++i) out.values[i] = (4.0 * a4.values[i] - a2.values[i]) / 3.0;
+  out.sampling = "cell averages (Richardson-extrapolated midpoint sub-cells, 2 and 4 per axis)";
+  return out;
+}
+
+/// Fills result.densities["fourier"] on every grid and answers the queries, all from `setup`.
+void fourier_stage(const RunConfig& config, const FourierSetup& setup,
+                   const std::map<std::string, GridDensity>& grids, double resolve_seconds,
+                   RunResult& result, const ProgressCallback& progress) {
+  const StageTracker stage_progress = std::make_unique<ProgressTracker>(progress, "fourier", 1);
+  const auto start = Clock::now() - std::chrono::duration_cast<Clock::duration>(
+                                        std::chrono::duration<double>(resolve_seconds));
+  const bool refuse = config.fourier_spec.unresolved_error;
+  report_findings(result, setup.unreached, refuse);
+  const SE2SpectrumPlan plan = setup.plan(config.threads);
+  const PoseModel& model = setup.model;
+  const auto factors = factorize(config.chain);
+  nlohmann::json parameters{{"band_limit", plan.band_limit()},
+                            {"p_grid", plan.quadrature().parameters},
+                            {"fourier_setup", setup.describe()},
+                            {"chain", config.chain.describe()}};
+  if (setup.resolution) parameters["resolution"] = setup.resolution->rationale;
+  auto& out = result.densities["fourier"];
+  // Can this resolution resolve the density on these grids? Decided before computing, so that
+  // fourier.unresolved: error refuses early (se2/diagnostics.hpp).
+  const AssessmentOptions assessment = run_assessment_options(config, setup, grids);
+  report_findings(result, assess_resolution(model, plan, grids, assessment), refuse);
+  for (auto& [name, density] : fourier_densities(config, setup, plan, grids)) out[name] = std::move(density);
+  parameters["accuracy_path"] = setup.accurate ? "accurate" : "plain";
+  if (setup.accurate) parameters["accuracy"] = accurate_summary(setup);
+  // Cell averages: for the grids that ask for them (grids.NAME.values) and for the cross-check
+  // against Monte Carlo's histograms, which are cell averages too.
+  for (const auto& [name, grid] : grids) {
+    if (name == "full" || !out.count(name)) continue;
+    const bool wanted = config.cell_average_grids.count(name) > 0;
+    if (!wanted && !config.monte_carlo) continue;
+    GridDensity averaged = cell_averages(grid, [&](const GridDensity& fine) {
+      return fourier_densities(config, setup, plan, {{name, fine}}).at(name);
+    });
+    averaged.parameters = out[name].parameters;
+    if (wanted) out[name] = averaged;
+    result.fourier_cell_averages[name] = std::move(averaged);
+  }
+  if (setup.control && !setup.control->reached)
+    report_findings(result,
+                    {{"fourier.tolerance", "error_estimate", FindingSeverity::warning,
+                      "the error estimate " + std::to_string(setup.control->error_estimate) +
+                          " does not reach the tolerance",
+                      setup.control->error_estimate, *config.fourier_spec.accuracy.tolerance}},
+                    refuse);
+  std::map<std::string, bool> expect_unit_mass;  // grids the assessment found to hold the support
+  for (const auto& [name, density] : out) {
+    expect_unit_mass[name] = true;
+    for (const auto& f : result.findings)
+      if (f.field == "grids." + name && f.check == "grid_extent") expect_unit_mass[name] = false;
+  }
+  report_findings(result, assess_densities(out, expect_unit_mass, assessment), refuse);
+  if (!result.findings.empty()) {
+    parameters["warnings"] = nlohmann::json::array();
+    for (const auto& f : result.findings) parameters["warnings"].push_back(f.to_json());
+  }
+  for (auto& [name, density] : out) density.parameters.update(parameters);
+  result.seconds["fourier"] = seconds_since(start);
+  stage_progress->finish();
+  if (config.queries) {
+    const auto queries_start = Clock::now();
+    result.queries = answer_queries(plan, model, *config.queries);
+    for (const std::string& w : result.queries->warnings)
+      report_findings(result, {{"queries", "queries", FindingSeverity::warning, w, 0.0, 0.0}}, refuse);
+    result.seconds["fourier_queries"] = seconds_since(queries_start);
+  }
+}
+
+/// A sampling method's densities on every grid.
+template <class Fill>
+void sampler_stage(const std::string& method, const RunConfig& config,
+                   const std::map<std::string, GridDensity>& grids, RunResult& result, Fill&& fill) {
+  const auto start = Clock::now();
+  std::vector<std::string> names;
+  std::vector<GridDensity> targets;
+  for (const auto& [name, grid] : grids) {
+    names.push_back(name);
+    targets.push_back(grid);
+  }
+  fill(std::span<GridDensity>(targets));
+  const nlohmann::json chain_json = config.chain.describe();
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    targets[i].parameters["chain"] = chain_json;
+    result.densities[method][names[i]] = std::move(targets[i]);
+  }
+  result.seconds[method] = seconds_since(start);
+}
+
+void exact_stage(const RunConfig& config, const std::map<std::string, GridDensity>& grids,
+                 RunResult& result, const ProgressCallback& progress) {
+  const StageTracker stage_progress = std::make_unique<ProgressTracker>(progress, "exact", 1);
+  const auto start = Clock::now();
+  ExactOptions options;
+  options.threads = config.threads;
+  const SE2ExactDensity exact(config.chain, options);
+  for (const auto& [name, grid] : grids) {
+    if (name == "full" && !exact.has_full_density()) continue;
+    GridDensity d = exact.on_grid(grid);
+    d.parameters["chain"] = config.chain.describe();
+    result.densities["exact"][name] = std::move(d);
+  }
+  result.seconds["exact"] = seconds_since(start);
+  stage_progress->finish();
+}
+
+void gaussian_stage(GaussianOrder order, const RunConfig& config,
+                    const std::map<std::string, GridDensity>& grids, RunResult& result,
+                    const ProgressCallback& progress) {
+  const std::string method = std::string("gaussian_") + to_string(order);
+  const StageTracker stage_progress = std::make_unique<ProgressTracker>(progress, method, 1);
+  const auto start = Clock::now();
+  const SE2Gaussian gaussian = propagate_gaussian(factorize(config.chain), order);
+  for (const auto& [name, grid] : grids) {
+    GridDensity d = gaussian_density(gaussian, grid, config.threads);
+    d.method = method;
+    d.parameters["order"] = to_string(order);
+    d.parameters["chain"] = config.chain.describe();
+    result.densities[method][name] = std::move(d);
+  }
+  result.seconds[method] = seconds_since(start);
+  stage_progress->finish();
+}
+
+/// Fourier against Monte Carlo: the disagreements become error-severity findings.
+void cross_check_stage(const RunConfig& config, RunResult& result) {
+  const auto& fourier = result.densities["fourier"];
+  const auto& mc = result.densities["monte_carlo"];
+  const bool queries = result.queries && result.query_monte_carlo;
+  result.cross_check = cross_check(result.fourier_cell_averages, mc, config.monte_carlo->samples,
+                                   queries ? &*config.queries : nullptr,
+                                   queries ? &*result.queries : nullptr,
+                                   queries ? &*result.query_monte_carlo : nullptr);
+  for (const auto& f : result.cross_check->findings()) result.findings.push_back(f);
+}
+
+}  // namespace
+
+bool RunResult::refused() const {
+  return cross_check && !cross_check->agrees() && config.fourier_spec.unresolved_error;
+}
+
 RunResult execute_run(const RunConfig& config, const ProgressCallback& progress) {
   validate_run_config(config);  // configurations built in code meet the file's rules too
-  // fourier.resolution is chosen first (at most 25 spectrum probes): the estimate needs it.
-  const auto resolution_start = Clock::now();
-  std::optional<Resolution> resolution;
-  if (config.fourier && config.fourier_spec.resolution_tolerance)
-    resolution = choose_resolution(config.chain, *config.fourier_spec.resolution_tolerance);
-  const double resolution_seconds = seconds_since(resolution_start);
-  // Refused before anything large is allocated (docs/resources.md).
-  check_resources(estimate_run(config, resolution ? &*resolution : nullptr), config);
   RunResult result;
   result.config = config;
-  const auto factors = factorize(config.chain);
   const auto grids = make_grids(config);
-  const nlohmann::json chain_json = config.chain.describe();
-  // Methods without their own progress report as one unit each.
-  auto stage = [&](const char* task) { return std::make_unique<ProgressTracker>(progress, task, 1); };
+  // The Fourier resolution is decided once (app/fourier_setup.hpp); the estimate reads it, and
+  // the run is refused before anything large is allocated (docs/resources.md).
+  const auto resolve_start = Clock::now();
+  std::optional<FourierSetup> setup;
+  if (config.fourier) setup = resolve_fourier(config, grids);
+  check_resources(estimate_run(config, setup && setup->resolution ? &*setup->resolution : nullptr), config);
+  if (setup) setup = apply_error_control(std::move(*setup), config);
+  const double resolve_seconds = seconds_since(resolve_start);
 
-  if (config.fourier) {
-    const auto stage_progress = stage("fourier");
-    const auto start = Clock::now() - std::chrono::duration_cast<Clock::duration>(
-                                          std::chrono::duration<double>(resolution_seconds));
-    SE2SpectrumPlan plan = resolution ? SE2SpectrumPlan(resolution->band_limit, resolution->quadrature)
-                                      : SE2SpectrumPlan(config.fourier_spec.band_limit, config.fourier_spec.quadrature);
-    plan.set_threads(config.threads);
-    nlohmann::json parameters{{"band_limit", plan.band_limit()},
-                              {"p_grid", plan.quadrature().parameters},
-                              {"chain", chain_json}};
-    if (resolution) parameters["resolution"] = resolution->rationale;
-    auto& out = result.densities["fourier"];
-    // fourier.frame: tool computes every density from the error factors in the nominal tool
-    // frame (se2/tool_frame.hpp); queries use the same model.
-    const bool tool_frame = config.fourier_spec.frame == "tool";
-    const PoseModel model = tool_frame ? tool_frame_model(config.chain) : base_frame_model(config.chain);
-    const FourierAccuracySpec& accuracy = config.fourier_spec.accuracy;
-    // Can this resolution resolve the density on these grids? Decided before computing, so that
-    // fourier.unresolved: error refuses early (se2/diagnostics.hpp).
-    AssessmentOptions assessment;
-    assessment.p_grid_checks = !accuracy.accurate();
-    if (accuracy.tolerance) assessment.p_max = -1.0;  // error control reports its own estimate
-    else if (accuracy.p_max) assessment.p_max = *accuracy.p_max;
-    if (!tool_frame && !accuracy.accurate() && grids.count("cartesian"))
-      assessment.radial_table_radius = max_corner_radius(grids.at("cartesian"));
-    if (config.queries)  // the HDR grid and the query points use a radial table about the model
-      assessment.radial_table_radius = std::max(assessment.radial_table_radius, 1.5 * model.support_radius);
-    report_findings(result, assess_resolution(model, plan, grids, assessment), config.fourier_spec.unresolved_error);
-    if (tool_frame) model_densities(plan, model, grids, out);
-    if (!tool_frame && accuracy.accurate()) {
-      // fourier.tolerance / p_max: the accurate position path (se2/accuracy.hpp).
-      parameters["accuracy"] = accurate_position_densities(config.chain, plan.band_limit(), accuracy, grids, out);
-    } else if (!tool_frame && (grids.count("polar") || grids.count("cartesian"))) {
-      const Eigen::MatrixXcd row = plan.position_row(factors);
-      if (grids.count("polar")) out["polar"] = SE2PolarSynthesis(plan, grids.at("polar")).execute(row);
-      if (grids.count("cartesian")) {
-        const SE2PositionDensity density(plan, row, max_corner_radius(grids.at("cartesian")));
-        out["cartesian"] = density.on_grid(grids.at("cartesian"));
-        out["cartesian"].parameters["radial_interpolation"] = {
-            {"order", SE2RadialTable::kInterpolationOrder},
-            {"step_times_p_max", SE2RadialTable::kStepTimesPmax}};
-      }
-    }
-    if (!tool_frame && grids.count("orientation"))
-      out["orientation"] = orientation_marginal(plan.orientation_coefficients(factors), grids.at("orientation"));
-    if (!tool_frame && grids.count("full")) {
-      const auto spectrum = plan.full_spectrum(factors);
-      out["full"] = full_density(plan, spectrum, grids.at("full"));
-    }
-    if (accuracy.nonnegative && !accuracy.accurate())
-      for (const char* name : {"cartesian", "polar"})
-        if (out.count(name)) out[name] = clip_and_renormalise(out[name]);
-    if (const nlohmann::json estimate = fourier_error_estimate(result);
-        !estimate.is_null() && !estimate["reached"].get<bool>())
-      report_findings(result,
-                      {{"fourier.tolerance", "error_estimate", FindingSeverity::warning,
-                        "the error estimate " + std::to_string(estimate["l1"].get<double>()) +
-                            " does not reach the tolerance",
-                        estimate["l1"].get<double>(), estimate["tolerance"].get<double>()}},
-                      config.fourier_spec.unresolved_error);
-    std::map<std::string, bool> expect_unit_mass;  // grids the assessment found to hold the support
-    for (const auto& [name, density] : out) {
-      expect_unit_mass[name] = true;
-      for (const auto& f : result.findings)
-        if (f.field == "grids." + name && f.check == "grid_extent") expect_unit_mass[name] = false;
-    }
-    report_findings(result, assess_densities(out, expect_unit_mass, assessment), config.fourier_spec.unresolved_error);
-    if (!result.findings.empty()) {
-      parameters["warnings"] = nlohmann::json::array();
-      for (const auto& f : result.findings) parameters["warnings"].push_back(f.to_json());
-    }
-    for (auto& [name, density] : out) density.parameters.update(parameters);
-    result.seconds["fourier"] = seconds_since(start);
-    stage_progress->finish();
-    if (config.queries) {
-      const auto queries_start = Clock::now();
-      result.queries = answer_queries(plan, model, *config.queries);
-      for (const std::string& w : result.queries->warnings)
-        report_findings(result, {{"queries", "queries", FindingSeverity::warning, w, 0.0, 0.0}},
-                        config.fourier_spec.unresolved_error);
-      result.seconds["fourier_queries"] = seconds_since(queries_start);
-    }
-  }
-
-  auto run_sampler = [&](const std::string& method, auto&& fill) {
-    const auto start = Clock::now();
-    std::vector<std::string> names;
-    std::vector<GridDensity> targets;
-    for (const auto& [name, grid] : grids) {
-      names.push_back(name);
-      targets.push_back(grid);
-    }
-    fill(std::span<GridDensity>(targets));
-    for (std::size_t i = 0; i < names.size(); ++i) {
-      targets[i].parameters["chain"] = chain_json;
-      result.densities[method][names[i]] = std::move(targets[i]);
-    }
-    result.seconds[method] = seconds_since(start);
-  };
-  if (config.exact) {
-    const auto stage_progress = stage("exact");
-    const auto start = Clock::now();
-    ExactOptions options;
-    options.threads = config.threads;
-    const SE2ExactDensity exact(config.chain, options);
-    for (const auto& [name, grid] : grids) {
-      if (name == "full" && !exact.has_full_density()) continue;
-      GridDensity d = exact.on_grid(grid);
-      d.parameters["chain"] = chain_json;
-      result.densities["exact"][name] = std::move(d);
-    }
-    result.seconds["exact"] = seconds_since(start);
-    stage_progress->finish();
-  }
+  if (setup) fourier_stage(config, *setup, grids, resolve_seconds, result, progress);
+  if (config.exact) exact_stage(config, grids, result, progress);
   if (config.brute_force) {
     BruteForceOptions options = *config.brute_force;
     options.progress = progress;
-    run_sampler("brute_force", [&](std::span<GridDensity> g) { brute_force(factors, g, options); });
+    const auto factors = factorize(config.chain);
+    sampler_stage("brute_force", config, grids, result,
+                  [&](std::span<GridDensity> g) { brute_force(factors, g, options); });
   }
   if (config.monte_carlo) {
     MonteCarloOptions options = *config.monte_carlo;
     options.progress = progress;
-    run_sampler("monte_carlo", [&](std::span<GridDensity> g) { monte_carlo(config.chain, g, options); });
+    sampler_stage("monte_carlo", config, grids, result,
+                  [&](std::span<GridDensity> g) { monte_carlo(config.chain, g, options); });
   }
   if (result.queries && config.monte_carlo) {
-    const auto stage_progress = stage("monte_carlo_queries");
+    const StageTracker stage_progress =
+        std::make_unique<ProgressTracker>(progress, "monte_carlo_queries", 1);
     const auto start = Clock::now();
-    result.query_monte_carlo = monte_carlo_queries(factors, *config.queries, *result.queries, *config.monte_carlo);
+    result.query_monte_carlo =
+        monte_carlo_queries(factorize(config.chain), *config.queries, *result.queries, *config.monte_carlo);
     result.seconds["monte_carlo_queries"] = seconds_since(start);
     stage_progress->finish();
   }
-  for (const GaussianOrder order : {GaussianOrder::first, GaussianOrder::second}) {
-    if (!(order == GaussianOrder::first ? config.gaussian_first_order : config.gaussian_second_order)) continue;
-    const std::string method = std::string("gaussian_") + to_string(order);
-    const auto stage_progress = stage(method.c_str());
-    const auto start = Clock::now();
-    const SE2Gaussian gaussian = propagate_gaussian(factors, order);
-    for (const auto& [name, grid] : grids) {
-      GridDensity d = gaussian_density(gaussian, grid, config.threads);
-      d.method = method;
-      d.parameters["order"] = to_string(order);
-      d.parameters["chain"] = chain_json;
-      result.densities[method][name] = std::move(d);
-    }
-    result.seconds[method] = seconds_since(start);
-    stage_progress->finish();
-  }
+  if (config.gaussian_first_order) gaussian_stage(GaussianOrder::first, config, grids, result, progress);
+  if (config.gaussian_second_order) gaussian_stage(GaussianOrder::second, config, grids, result, progress);
+  if (setup && config.monte_carlo) cross_check_stage(config, result);
   return result;
 }
 
@@ -329,6 +458,14 @@ std::string format_summary(const RunResult& result) {
       for (const auto& d : entry["distances"])
         out << "    L1(" << d["a"].get<std::string>() << ", " << d["b"].get<std::string>()
             << ") = " << d["l1"].get<double>() << "\n";
+  }
+  if (result.cross_check) {
+    std::size_t disagreeing = 0;
+    for (const auto& c : result.cross_check->checks) disagreeing += c.agrees ? 0 : 1;
+    out << "  cross-check against Monte Carlo: " << result.cross_check->checks.size()
+        << " comparisons (|z| limit " << result.cross_check->z_limit << ", L1 limit "
+        << kNoiseFloorFactor << " x noise floor), "
+        << (disagreeing ? std::to_string(disagreeing) + " DISAGREE" : std::string("all agree")) << "\n";
   }
   if (result.queries)
     out << format_queries(*result.config.queries, *result.queries,
@@ -383,6 +520,7 @@ void write_run_outputs(const RunResult& result, const std::filesystem::path& dir
                           {"comparison", compare_methods(result)}};
     if (const nlohmann::json estimate = fourier_error_estimate(result); !estimate.is_null())
       report["fourier_error_estimate"] = estimate;
+    if (result.cross_check) report["cross_check"] = result.cross_check->to_json();
     report["warnings"] = nlohmann::json::array();
     for (const auto& f : result.findings) report["warnings"].push_back(f.to_json());
     if (result.queries)

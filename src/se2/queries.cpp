@@ -1,5 +1,6 @@
 #include "kinerr/se2/queries.hpp"
 
+#include <boost/math/special_functions/erf.hpp>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -272,7 +273,12 @@ QueryAnswers answer_queries(const SE2SpectrumPlan& plan, const PoseModel& model,
   // The disc integrals oscillate in p at up to eps + |x - x0|: warn when that exceeds what the
   // p-grid integrates (~ 0.6 pi / largest node gap, i.e. ~1.2 order / panel width), with |x|
   // out to the radius holding 0.9999 of the probability about the frame's origin.
-  const double resolved = 0.6 * representable_radius(quad);
+  // A hybrid rule (se2/accuracy.hpp) is built for a stated distance: its trapezoid step stays
+  // below the aliasing limit of e^{i p (support_radius + max_radius)}.
+  const double resolved =
+      quad.parameters.value("rule", "") == "hybrid"
+          ? quad.parameters.value("support_radius", 0.0) + quad.parameters.value("max_radius", 0.0)
+          : 0.6 * representable_radius(quad);
   const double eps_max =
       spec.eps.empty() ? 0.0 : *std::max_element(spec.eps.begin(), spec.eps.end());
   const double extent =
@@ -935,6 +941,14 @@ std::string format_queries(const QuerySpec& spec, const QueryAnswers& a, const Q
         << std::fixed << std::setprecision(2) << worst << "\n";
   }
   return out.str();
+}
+
+double family_wise_z_limit(std::size_t count, double alpha) {
+  if (count == 0) throw InvalidInput("count", "must be at least 1");
+  if (!(alpha > 0.0 && alpha < 1.0)) throw InvalidInput("alpha", "must lie in (0, 1)");
+  // Per-comparison rate 1 - (1 - alpha)^(1/n), computed without cancellation.
+  const double each = -std::expm1(std::log1p(-alpha) / static_cast<double>(count));
+  return std::sqrt(2.0) * boost::math::erfc_inv(each);
 }
 
 }  // namespace kinerr

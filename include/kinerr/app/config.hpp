@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <set>
 #include <string>
 
 #include "kinerr/app/resources.hpp"
@@ -75,6 +76,9 @@ struct RunConfig {
   std::optional<PolarGridSpec> polar;
   std::optional<OrientationGridSpec> orientation;
   std::optional<FullGridSpec> full;
+  /// grids.NAME.values: cell_average: the Fourier density on these grids (cartesian, polar,
+  /// orientation) is written as cell averages instead of point values (docs/config.md).
+  std::set<std::string> cell_average_grids;
   OutputSpec outputs;
   /// queries: tolerance questions answered from the Fourier transform (se2/queries.hpp).
   std::optional<QuerySpec> queries;

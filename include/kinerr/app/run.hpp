@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "kinerr/app/config.hpp"
+#include "kinerr/app/cross_check.hpp"
 #include "kinerr/core/grid.hpp"
 #include "kinerr/core/progress.hpp"
 #include "kinerr/se2/diagnostics.hpp"
@@ -31,7 +32,21 @@ struct RunResult {
   /// What the resolution assessment (se2/diagnostics.hpp) found about the Fourier results: notes
   /// and warnings (with fourier.unresolved: error a warning is thrown instead).
   std::vector<ResolutionFinding> findings;
+  /// Fourier against Monte Carlo (when both ran): every query's z against the family-wise limit,
+  /// each density's L1 against the noise floor (app/cross_check.hpp). Its disagreements are also
+  /// in `findings` (severity error, check "cross_check"); they do not throw: `kinerr run` writes
+  /// the outputs and, with fourier.unresolved: error, exits with kExitDisagreement.
+  std::optional<CrossCheck> cross_check;
+  /// Cell averages of the Fourier densities (cartesian, polar, orientation) on the grids that ask
+  /// for them and, when Monte Carlo runs, on every grid (the cross-check compares them).
+  std::map<std::string, GridDensity> fourier_cell_averages;
+  /// True when the cross-check found a disagreement and fourier.unresolved is error.
+  bool refused() const;
 };
+
+/// Exit code of `kinerr run` for a run whose cross-check disagrees under fourier.unresolved:
+/// error (2 is bad input, 1 any other failure).
+inline constexpr int kExitDisagreement = 3;
 
 /// The grids a configuration asks for, empty (values allocated, zero).
 std::map<std::string, GridDensity> make_grids(const RunConfig& config);

@@ -187,6 +187,12 @@ struct QueryComparison {
   std::string name;
   double fourier = 0.0, monte_carlo = 0.0, standard_error = 0.0, z = 0.0;
 };
+/// The family-wise two-sided limit on |z| for `count` comparisons at overall false-alarm rate
+/// `alpha` (Sidak: each at 1 - (1 - alpha)^(1/count)), z = Phi^{-1}(1 - a/2); e.g. 3.29 for one
+/// comparison, 4.05 for 15 at alpha = 1e-3 (docs/conventions.md, "Cross-checks").
+/// @throws InvalidInput for count 0 or alpha outside (0, 1).
+double family_wise_z_limit(std::size_t count, double alpha);
+
 std::vector<QueryComparison> compare_queries(const QuerySpec& spec, const QueryAnswers& answers,
                                              const QueryMonteCarlo& mc);
 
