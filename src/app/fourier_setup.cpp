@@ -85,8 +85,7 @@ double consumer_distance(const RunConfig& config, const PoseModel& model) {
   return d;
 }
 
-FourierSetup resolve_fourier(const RunConfig& config,
-                             const std::map<std::string, GridDensity>& grids) {
+FourierSetup resolve_fourier(const RunConfig& config) {
   const FourierSpec& spec = config.fourier_spec;
   const FourierAccuracySpec& acc = spec.accuracy;
   FourierSetup s;
@@ -116,12 +115,21 @@ FourierSetup resolve_fourier(const RunConfig& config,
   }
   if (!spec.resolution_tolerance) return s;
 
-  // fourier.resolution: choose_resolution()'s choice, raised until the assessment the run will
-  // make passes (docs/config.md): band limit x 1.25 for a band finding, p_max x 1.25 (panels
-  // with it) for a cut-off, panels x 1.25 for aliasing, each step within the resource limits.
   s.mode = FourierMode::resolution;
   s.field = "fourier.resolution";
-  Resolution r = choose_resolution(config.chain, *spec.resolution_tolerance);
+  s.resolution = choose_resolution(config.chain, *spec.resolution_tolerance);
+  s.band_limit = s.resolution->band_limit;
+  s.quadrature = s.resolution->quadrature;
+  return s;
+}
+
+FourierSetup raise_resolution(FourierSetup s, const RunConfig& config,
+                              const std::map<std::string, GridDensity>& grids) {
+  if (s.mode != FourierMode::resolution) return s;
+  // choose_resolution()'s choice, raised until the assessment the run will make passes
+  // (docs/config.md): band limit x 1.25 for a band finding, p_max x 1.25 (panels with it) for a
+  // cut-off, panels x 1.25 for aliasing, each step within the resource limits.
+  Resolution r = *s.resolution;
   const AssessmentOptions options = run_assessment_options(config, s, grids);
   nlohmann::json steps = nlohmann::json::array();
   constexpr int kMaxRaises = 12;

@@ -375,13 +375,14 @@ RunResult execute_run(const RunConfig& config, const ProgressCallback& progress)
   validate_run_config(config);  // configurations built in code meet the file's rules too
   RunResult result;
   result.config = config;
-  const auto grids = make_grids(config);
   // The Fourier resolution is decided once (app/fourier_setup.hpp); the estimate reads it, and
   // the run is refused before anything large is allocated (docs/resources.md).
   const auto resolve_start = Clock::now();
   std::optional<FourierSetup> setup;
-  if (config.fourier) setup = resolve_fourier(config, grids);
+  if (config.fourier) setup = resolve_fourier(config);
   check_resources(estimate_run(config, setup && setup->resolution ? &*setup->resolution : nullptr), config);
+  const auto grids = make_grids(config);
+  if (setup) setup = raise_resolution(std::move(*setup), config, grids);
   if (setup) setup = apply_error_control(std::move(*setup), config);
   const double resolve_seconds = seconds_since(resolve_start);
 

@@ -70,13 +70,19 @@ struct FourierSetup {
 /// plus the largest eps, 1.5 support (the HDR grid).
 double consumer_distance(const RunConfig& config, const PoseModel& model);
 
-/// The run's Fourier setup, before the tolerance search: explicit keys, fourier.resolution
-/// (raised within the limits until assess_resolution() finds nothing left to warn about, see
-/// raise_resolution), fourier.p_max. Cheap (probes only). For fourier.tolerance the band limit,
-/// window and p_max are placeholders until control() runs.
+/// The run's Fourier setup from its configuration: explicit keys, fourier.resolution's first
+/// choice (choose_resolution()), fourier.p_max. Cheap (probes only). For fourier.tolerance the
+/// band limit, window and p_max are placeholders until apply_error_control() runs.
 /// @throws InvalidInput as the choices do; ResourceLimit as choose_resolution() does.
-FourierSetup resolve_fourier(const RunConfig& config,
-                             const std::map<std::string, GridDensity>& grids);
+FourierSetup resolve_fourier(const RunConfig& config);
+
+/// fourier.resolution: raises the choice until assess_resolution() on `grids` (with the run's
+/// options) finds nothing that a higher band limit, p_max or more p panels would fix: band limit
+/// x 1.25, p_max x 1.25, panels x 1.25, each step within the resource limits (check_resources());
+/// what cannot be reached within them becomes an error finding in `unreached` naming the keys to
+/// set. The steps go into resolution->rationale["raised"]. Other modes are returned unchanged.
+FourierSetup raise_resolution(FourierSetup setup, const RunConfig& config,
+                              const std::map<std::string, GridDensity>& grids);
 
 /// The options of the resolution assessment for this setup on these grids (the run's own).
 AssessmentOptions run_assessment_options(const RunConfig& config, const FourierSetup& setup,
