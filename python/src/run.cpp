@@ -165,6 +165,17 @@ void bind_run(py::module_& m) {
           },
           "The resolution assessment's findings (what the CLI prints as 'kinerr: warning: ...'): "
           "a list of dicts with field, check, severity, message, value and limit.")
+      .def_property_readonly(
+          "cross_check",
+          [](const RunResult& r) -> py::object {
+            return r.cross_check ? to_python(r.cross_check->to_json()) : py::none();
+          },
+          "Fourier against Monte Carlo (None without both): a dict with alpha, z_limit, "
+          "noise_floor_factor, agrees and checks (quantity, reference, fourier, reference_value, "
+          "statistic, limit, agrees).")
+      .def_property_readonly("refused", &RunResult::refused,
+                             "True when the cross-check disagrees and fourier.unresolved is error "
+                             "(kinerr run exits with 3).")
       .def(
           "__repr__",
           [](const RunResult& r) {

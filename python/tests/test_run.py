@@ -141,3 +141,23 @@ grids: {orientation: {count: 64}}
     assert bands[0]["field"].startswith("fourier.band_limit") and bands[0]["value"] > bands[0]["limit"]
     fine = kinerr.execute_run(kinerr.parse_run_config(text.replace("BAND", "24"))).findings
     assert not [f for f in fine if f["severity"] == "warning"], fine
+
+
+def test_cross_check(result):
+    """Issue 12: the run cross-checks Fourier against its Monte Carlo run; the dict is the report's."""
+    cc = result.cross_check
+    assert cc is not None and cc["alpha"] == pytest.approx(1e-3)
+    l1 = [c for c in cc["checks"] if c["quantity"].startswith("grids.cartesian")]
+    assert len(l1) == 1 and l1[0]["reference"] == "monte_carlo"
+    for c in cc["checks"]:
+        assert c["agrees"] == (c["statistic"] <= c["limit"])
+    assert cc["agrees"] == all(c["agrees"] for c in cc["checks"])
+    assert result.refused == (not cc["agrees"] and False)  # fourier.unresolved is warn here
+
+
+def test_cross_check_flags_an_under_resolved_run():
+    text = CONFIG.replace("band_limit: 16", "band_limit: 2").replace("samples: 1000000", "samples: 200000")
+    r = kinerr.execute_run(kinerr.parse_run_config(text, "coarse.yaml"))
+    assert not r.cross_check["agrees"]
+    errors = [f for f in r.findings if f["check"] == "cross_check"]
+    assert errors and all(f["severity"] == "error" for f in errors)
