@@ -7,7 +7,8 @@
 # the tool point in different directions: it spreads ~0.09 mm in every direction.
 #   p_max = 100/mm ~ 8 / 0.08 mm (the narrowest direction),
 #   M = 60 > p_max * 0.5 mm (where the error density still has mass),
-#   8 p panels of 10 points: width 12.5/mm <= 10 / 0.8 mm (the density's extent + the largest eps).
+#   16 p panels of 10 points: width 6.25/mm, what the resolution assessment asks for the grid
+#   corners (8 panels resolve the queries, 0.8 mm, but not the whole cartesian grid).
 #
 #   kinerr run examples/measured-frame-errors.yaml --out out/flange
 name: measured-frame-errors
@@ -31,7 +32,7 @@ chain:
 fourier:
   frame: tool
   band_limit: 60
-  p_grid: {rule: gauss_legendre, p_max: 100, panels: 8, order: 10}
+  p_grid: {rule: gauss_legendre, p_max: 100, panels: 16, order: 10}
 methods:
   fourier: true
   monte_carlo: {samples: 10000000, seed: 11}

@@ -8,7 +8,8 @@
 #   p_max = 120/mm  ~ 6 / (25 um, the sharpest feature: the length tolerance blurring the edges
 #                     of the parallelogram the two uniform joints sweep),
 #   M     = 50      > p_max * 0.3 mm (support of the error about the nominal tool point),
-#   panels of width 12/mm <= 10 Gauss points / (0.7 mm: support + the largest eps).
+#   11 panels of width 10.9/mm <= 10 Gauss points / (0.7 mm: support + the largest eps), with the
+#   margin the resolution assessment asks for.
 #
 #   kinerr run examples/scara-2r-mm.yaml --out out/scara
 name: scara-2r-mm
@@ -26,7 +27,7 @@ chain:
 fourier:
   frame: tool
   band_limit: 50
-  p_grid: {rule: gauss_legendre, p_max: 120, panels: 10, order: 10}
+  p_grid: {rule: gauss_legendre, p_max: 120, panels: 11, order: 10}
 methods:
   fourier: true
   monte_carlo: {samples: 10000000, seed: 2024}

@@ -163,7 +163,10 @@ std::vector<ResolutionFinding> assess_resolution(const PoseModel& model,
   const double density_radius = std::min(support, moments.mean.norm() + 8.0 * spread);
 
   // ----- orientation: the band limit against the orientation spread ---------------------------
-  if (any_orientation) {
+  // A tool-frame model's orientation density is not truncated at M: it is the series of the
+  // small angle on a period just above its support, summed until its terms vanish
+  // (model_densities()), so the base-frame harmonics' tail says nothing about it.
+  if (any_orientation && !model.tool_frame) {
     // |C_n| = prod_f |c_n(f)|; the returned density drops |n| > M: its L1 error <= 2 sum_{n>M}
     // |C_n|.
     constexpr int kScan = 4096;
@@ -192,9 +195,14 @@ std::vector<ResolutionFinding> assess_resolution(const PoseModel& model,
     if (tail > options.mass_tolerance)
       out.push_back(finding("fourier.band_limit", "orientation_band", FindingSeverity::warning,
                             "band limit " + std::to_string(M) +
-                                " is too low for the orientation spread: the dropped "
-                                "harmonics |n| > M carry up to " +
-                                fmt(tail) + " of L1 (|E e^{i(M+1)theta}| = " +
+                                " is too low for the orientation spread: " +
+                                // 2 sum |C_n| bounds the L1 error only while it is below 2
+                                (tail <= 2.0 ? "the dropped harmonics |n| > M carry up to " +
+                                                   fmt(tail) + " of L1"
+                                             : std::string("the dropped harmonics |n| > M do not "
+                                                           "decay (the orientation density is "
+                                                           "not resolved at all)")) +
+                                " (|E e^{i(M+1)theta}| = " +
                                 fmt(std::abs(coefficient[static_cast<std::size_t>(M) + 1])) +
                                 "); raise fourier.band_limit",
                             tail, options.mass_tolerance));
