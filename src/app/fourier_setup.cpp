@@ -160,7 +160,8 @@ FourierSetup raise_resolution(FourierSetup s, const RunConfig& config,
     if (cutoff) next_p *= 1.25, panels = static_cast<int>(std::ceil(1.25 * panels));
     if (alias) panels = static_cast<int>(std::ceil(1.25 * panels));
     next.quadrature = RadialQuadrature::gauss_legendre(next_p, panels, order);
-    bool affordable = step < kMaxRaises && next.band_limit > r.band_limit - (band ? 0 : 1);
+    // A band finding at kMaxBandLimit cannot be raised further.
+    bool affordable = step < kMaxRaises && (!band || next.band_limit > r.band_limit);
     if (affordable) try {
         check_resources(estimate_run(config, &next), config);
       } catch (const ResourceLimit&) {
