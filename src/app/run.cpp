@@ -355,7 +355,6 @@ void gaussian_stage(GaussianOrder order, const RunConfig& config,
 
 /// Fourier against Monte Carlo: the disagreements become error-severity findings.
 void cross_check_stage(const RunConfig& config, RunResult& result) {
-  const auto& fourier = result.densities["fourier"];
   const auto& mc = result.densities["monte_carlo"];
   const bool queries = result.queries && result.query_monte_carlo;
   result.cross_check = cross_check(result.fourier_cell_averages, mc, config.monte_carlo->samples,
