@@ -72,6 +72,8 @@ add_library(kinerr_app
   app/limits.cpp
   app/resources.cpp
   app/run.cpp
+  app/fourier_setup.cpp
+  app/cross_check.cpp
   app/io.cpp
   app/plot.cpp
   app/sweep.cpp
