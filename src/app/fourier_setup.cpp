@@ -214,6 +214,7 @@ FourierSetup apply_error_control(FourierSetup s, const RunConfig& config) {
   ControlledPosition c = controlled_position(config.chain, *config.fourier_spec.accuracy.tolerance);
   s.control = c.resolution;
   s.controlled_density = std::move(c.density);
+  s.controlled_exact = std::move(c.exact);
   AccuracyOptions o = s.control->options;
   o.threads = config.threads;
   s.band_limit = o.band_limit;

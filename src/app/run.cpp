@@ -91,11 +91,22 @@ void report_findings(RunResult& result, const std::vector<ResolutionFinding>& fi
 nlohmann::json error_estimate_json(const FourierSetup& setup) {
   if (!setup.control) return nullptr;
   const ControlledResolution& res = *setup.control;
-  return {{"l1", res.error_estimate},
-          {"tolerance", res.rationale["tolerance"]},
-          {"reached", res.reached},
-          {"meaning", "estimated int |p_fourier - p| dx dy over the plane (before any clipping)"},
-          {"rationale", res.rationale}};
+  nlohmann::json estimate{
+      {"l1", res.error_estimate},
+      {"tolerance", res.rationale["tolerance"]},
+      {"reached", res.reached},
+      {"method", res.method},
+      {"meaning", "estimated int |p_fourier - p| dx dy over the plane (before any clipping)"},
+      {"rationale", res.rationale}};
+  if (!res.reason.empty()) estimate["reason"] = res.reason;
+  return estimate;
+}
+
+/// What produced the accurate position densities: the Fourier accurate path, or error control's
+/// exact route (a 2R/3R chain whose joint densities jump, se2/error_control).
+nlohmann::json accurate_route(const FourierSetup& setup) {
+  if (setup.controlled_density) return setup.controlled_density->describe();
+  return {{"route", "exact"}, {"canonical", setup.controlled_exact->canonical().describe()}};
 }
 
 void accurate_densities(const FourierSetup& setup,
@@ -106,7 +117,12 @@ void accurate_densities(const FourierSetup& setup,
   for (const char* name : {"cartesian", "polar"}) {
     const auto it = grids.find(name);
     if (it == grids.end()) continue;
-    GridDensity d = density->on_grid(it->second);
+    GridDensity d = density ? density->on_grid(it->second)
+                            : setup.controlled_exact->on_grid(it->second);
+    if (!density) {
+      d.method = "fourier";  // the Fourier method's output, by error control's exact route
+      d.parameters["accuracy"] = accurate_route(setup);
+    }
     if (!estimate.is_null()) d.parameters["error_estimate"] = estimate;
     if (setup.nonnegative) d = clip_and_renormalise(d);
     out[name] = std::move(d);
@@ -114,7 +130,7 @@ void accurate_densities(const FourierSetup& setup,
 }
 
 nlohmann::json accurate_summary(const FourierSetup& setup) {
-  nlohmann::json summary{{"accuracy", setup.controlled_density->describe()}};
+  nlohmann::json summary{{"accuracy", accurate_route(setup)}};
   if (setup.control) summary["error_estimate"] = error_estimate_json(setup);
   return summary;
 }

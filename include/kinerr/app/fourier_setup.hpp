@@ -49,6 +49,9 @@ struct FourierSetup {
   /// The accurate path's position density (immutable, shared by every grid and the cell
   /// averages): tolerance: the one error control chose; p_max: built by apply_error_control().
   std::shared_ptr<const SE2AccuratePosition> controlled_density;
+  /// tolerance, exact route (control->method == "exact"): the 2R/3R change-of-variables density
+  /// error control took instead of a Fourier resolution (controlled_density is then null).
+  std::shared_ptr<const SE2ExactDensity> controlled_exact;
   /// resolution: what choose_resolution() chose (band limit and quadrature as above) and why,
   /// including the steps by which the assessment raised it.
   std::optional<Resolution> resolution;
