@@ -13,6 +13,7 @@
 #include "kinerr/app/config.hpp"
 #include "kinerr/core/errors.hpp"
 #include "kinerr/app/io.hpp"
+#include "kinerr/app/output_set.hpp"
 #include "kinerr/app/plot.hpp"
 #include "kinerr/app/run.hpp"
 #include "kinerr/se2/exact.hpp"
@@ -68,6 +69,8 @@ int run_paper(const std::filesystem::path& out_dir) {
            "cell averages (3 x 3 sub-cell midpoints) with brute force and Monte Carlo\n\n";
   table << "sigma2  method        time [ms]   mass     most neg.   L1 vs brute  TV vs brute  L1 vs MC  L1 vs exact\n";
   nlohmann::json report;
+  // The whole job is one output set, "paper": its manifest, written last, lists every file.
+  kinerr::OutputSet set(out_dir, "paper");
   for (const Case c : {Case{0.1, "figure2"}, Case{0.3, "figure3"}}) {
     const kinerr::RunConfig config = with_flags(kinerr::paper_run_config(c.sigma2));
     const kinerr::RunResult result = execute_with_progress(config);
@@ -80,7 +83,7 @@ int run_paper(const std::filesystem::path& out_dir) {
     written.outputs.png = false;  // the paper's own two-panel figure is drawn below
     kinerr::RunResult to_write = result;
     to_write.config = written;
-    kinerr::write_run_outputs(to_write, out_dir);
+    for (const std::string& file : kinerr::write_run_outputs(to_write, out_dir)) set.add(file);
 
     const auto& fourier = result.densities.at("fourier").at("cartesian");
     const auto& brute = result.densities.at("brute_force").at("cartesian");
@@ -119,6 +122,7 @@ int run_paper(const std::filesystem::path& out_dir) {
     figure.colorbar_label = "p(x, y)";
     const auto png = out_dir / (std::string(c.figure) + "-sigma2-" + (c.sigma2 < 0.2 ? "0.1" : "0.3") + ".png");
     kinerr::write_density_figure(png, figure);
+    set.add(png.filename().string());
 
     for (const std::string method : {"fourier", "brute_force", "monte_carlo"}) {
       const auto& d = result.densities.at(method).at("cartesian");
@@ -145,6 +149,8 @@ int run_paper(const std::filesystem::path& out_dir) {
           << kinerr::l1_distance(exact_cells, mc) << std::setw(13) << "-" << "\n";
     kinerr::write_density(out_dir / (config.name + "-exact-cartesian"), exact,
                           {{"run", config.name}, {"grid_name", "cartesian"}});
+    set.add(config.name + "-exact-cartesian.npy");
+    set.add(config.name + "-exact-cartesian.json");
     report[config.name] = {{"seconds", result.seconds}, {"comparison", kinerr::compare_methods(result)},
                            {"figure", png.filename().string()},
                            {"exact", {{"seconds", exact_seconds},
@@ -154,6 +160,8 @@ int run_paper(const std::filesystem::path& out_dir) {
   }
   table << "\nFigures and densities written to " << out_dir.string() << "\n";
   kinerr::write_file_atomically(out_dir / "paper-report.json", report.dump(2) + "\n");
+  set.add("paper-report.json");
+  set.publish();
   std::cout << table.str();
   return 0;
 }
@@ -189,6 +197,26 @@ int run_config(const std::filesystem::path& config_path, const std::filesystem::
   return 0;
 }
 
+/// `kinerr verify DIR [--name NAME]...`: 0 if every named set (default: every manifest in DIR)
+/// is whole, 1 if one is unfinished or DIR holds no manifest.
+int run_verify(const std::filesystem::path& directory, std::vector<std::string> names) {
+  if (names.empty()) names = kinerr::find_output_sets(directory);
+  if (names.empty()) {
+    std::cout << directory.string() << ": no output-set manifest (no finished run)\n";
+    return kExitFailure;
+  }
+  bool all = true;
+  for (const std::string& name : names) {
+    const kinerr::OutputSetCheck check = kinerr::check_output_set(directory, name);
+    if (check.complete)
+      std::cout << name << ": complete (" << check.files.size() << " files)\n";
+    else
+      std::cout << name << ": unfinished: " << check.problem << "\n";
+    all = all && check.complete;
+  }
+  return all ? 0 : kExitFailure;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -203,6 +231,11 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "Run a configuration file (YAML)");
   run->add_option("config", config_path, "configuration file")->required();
   run->add_option("--out", out_dir, "output directory")->capture_default_str();
+  auto* verify = app.add_subcommand("verify", "Check that a directory's output sets are whole (their manifests)");
+  std::filesystem::path verify_dir;
+  std::vector<std::string> verify_names;
+  verify->add_option("directory", verify_dir, "output directory")->required();
+  verify->add_option("--name", verify_names, "output set NAME (NAME-manifest.json); default: every one");
   std::string progress_mode = "auto";
   for (CLI::App* sub : {paper, run}) {
     sub->add_option("--progress", progress_mode,
@@ -222,9 +255,10 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help
-    if (argc >= 2 && argv[1][0] != '-' && std::string(argv[1]) != "paper" && std::string(argv[1]) != "run") {
+    if (argc >= 2 && argv[1][0] != '-' && std::string(argv[1]) != "paper" && std::string(argv[1]) != "run" &&
+        std::string(argv[1]) != "verify") {
       // CLI11 would only say that a subcommand is required.
-      std::cerr << "kinerr: " << one_line(std::string("unknown command '") + argv[1]) << "' (expected: paper, run)\n";
+      std::cerr << "kinerr: " << one_line(std::string("unknown command '") + argv[1]) << "' (expected: paper, run, verify)\n";
       return kExitBadInput;
     }
     // One line, like every other bad input: CLI11's own report spans two.
@@ -235,6 +269,7 @@ int main(int argc, char** argv) {
                    : progress_mode == "never" ? kinerr_cli::ProgressMode::never
                                               : kinerr_cli::ProgressMode::automatic;
   try {
+    if (*verify) return run_verify(verify_dir, verify_names);
     if (*paper) {
       prepare_output_directory(out_dir);
       return run_paper(out_dir);

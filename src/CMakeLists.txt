@@ -1,7 +1,8 @@
 # Two libraries, one per side of the line between numerics and application:
-#   kinerr::kinerr  core/, circle/, se2/: the numerics (Eigen in its public interface);
+#   kinerr::kinerr  core/, circle/, se2/: the numerics (Eigen only in its public interface);
 #   kinerr::app     app/: configurations, the run pipeline, files, pictures and resource limits
-#                   (yaml-cpp, Cairo, nlohmann/json), used by the CLI and the Python module.
+#                   (yaml-cpp and Cairo privately, nlohmann/json publicly: its headers speak
+#                   JSON), used by the CLI and the Python module.
 set(KINERR_WARNING_OPTIONS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
     $<$<BOOL:${KINERR_WARNINGS_AS_ERRORS}>:-Werror>)
 
@@ -10,6 +11,7 @@ add_library(kinerr
   core/grid.cpp
   core/parallel.cpp
   core/progress.cpp
+  core/provenance.cpp
   core/quadrature.cpp
   core/simd_kernels.cpp
   circle/joint_error.cpp
@@ -44,7 +46,7 @@ target_include_directories(kinerr
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kinerr
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PUBLIC Eigen3::Eigen
   PRIVATE Threads::Threads)
 if(KINERR_IS_TOP_LEVEL)
   target_compile_options(kinerr PRIVATE ${KINERR_WARNING_OPTIONS})
@@ -57,11 +59,14 @@ add_library(kinerr_app
   app/run.cpp
   app/io.cpp
   app/plot.cpp
+  app/provenance_json.cpp
+  app/output_set.cpp
+  app/sha256.cpp
 )
 add_library(kinerr::app ALIAS kinerr_app)
 set_target_properties(kinerr_app PROPERTIES EXPORT_NAME app POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(kinerr_app
-  PUBLIC kinerr::kinerr
+  PUBLIC kinerr::kinerr nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp PkgConfig::CAIRO Threads::Threads)
 target_include_directories(kinerr_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 if(KINERR_IS_TOP_LEVEL)

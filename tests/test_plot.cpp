@@ -555,7 +555,9 @@ TEST_F(PlotTest, UnwritablePathThrowsOutputErrorNamingItAndLeavesNoTemporaryFile
   const GridDensity d = cartesian_bump(-1.0, 1.0, 10, 0.0, 0.0, 0.3);
   DensityFigure fig;
   fig.panels = {{&d, "d"}};
-  const fs::path missing_dir = dir_ / "no-such-dir" / "fig.png";
+  // Under a regular file: the one atomic writer (app/io.hpp) cannot create the directory.
+  std::ofstream(dir_ / "plain-file") << "x";
+  const fs::path missing_dir = dir_ / "plain-file" / "fig.png";
   try {
     write_density_figure(missing_dir, fig);
     FAIL() << "no exception";
@@ -569,14 +571,14 @@ TEST_F(PlotTest, UnwritablePathThrowsOutputErrorNamingItAndLeavesNoTemporaryFile
   fs::create_directory(occupied);
   fs::create_directory(occupied / "keep");  // a non-empty directory cannot be renamed over
   EXPECT_THROW(write_density_figure(occupied, fig), OutputError);
-  EXPECT_EQ(files_in_dir(), 1u);  // only the directory itself
+  EXPECT_EQ(files_in_dir(), 2u);  // only the directory itself and the plain file
 
   // Overwriting an existing file replaces it and leaves nothing else behind.
   const fs::path target = dir_ / "again.png";
   write_density_figure(target, fig);
   write_orientation_figure(target, "", {{&theta, "a"}});
   EXPECT_EQ(read_png(target).width, kOrientationFigureWidth);
-  EXPECT_EQ(files_in_dir(), 2u);
+  EXPECT_EQ(files_in_dir(), 3u);
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "kinerr/app/provenance_json.hpp"
 #include "kinerr/core/grid.hpp"
 #include "kinerr/circle/joint_error.hpp"
 #include "kinerr/se2/chain.hpp"
@@ -28,6 +29,13 @@ py::object to_python(const nlohmann::json& value);
 /// Python object (dict with str keys, list/tuple, str, int, float, bool, None, numpy scalars) as
 /// JSON. @throws py::type_error for anything else.
 nlohmann::json from_python(py::handle object);
+/// Provenance (core/provenance.hpp) through its JSON form.
+inline py::object to_python(const Provenance& value) {
+  return to_python(provenance_to_json(value));
+}
+inline Provenance provenance_from_python(py::handle object) {
+  return provenance_from_json(from_python(object));
+}
 
 /// The factors are immutable once built; Python holds them through non-const shared pointers
 /// because pybind11's holders cannot be pointers to const.

@@ -91,7 +91,7 @@ void bind_fourier(py::module_& m) {
              q.weights = std::move(weights);
              q.rule = std::move(rule);
              q.parameters =
-                 parameters.is_none() ? nlohmann::json::object() : from_python(parameters);
+                 parameters.is_none() ? Provenance::object() : provenance_from_python(parameters);
              q.validate();
              return q;
            }),
@@ -128,7 +128,7 @@ void bind_fourier(py::module_& m) {
       .def(
           "__repr__",
           [](const RadialQuadrature& q) {
-            return "<kinerr RadialQuadrature " + q.rule + " " + q.parameters.dump() + ", " +
+            return "<kinerr RadialQuadrature " + q.rule + " " + provenance_to_json(q.parameters).dump() + ", " +
                    std::to_string(q.size()) + " nodes>";
           },
           "Rule, parameters and size.");

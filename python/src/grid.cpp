@@ -88,7 +88,7 @@ void bind_grid(py::module_& m) {
       .def_property_readonly("values", &axis_values, "The axis values as a numpy array (count,).")
       .def("value", &Axis::value, py::arg("i"), "start + i * step.")
       .def(
-          "to_json", [](const Axis& a) { return to_python(a.to_json()); },
+          "to_json", [](const Axis& a) { return to_python(a.describe()); },
           "The axis as a dict (name, unit, start, step, count), as in sidecars.")
       .def(
           "__len__", [](const Axis& a) { return a.count; }, "count.")
@@ -119,7 +119,7 @@ void bind_grid(py::module_& m) {
              d.method = std::move(method);
              d.sampling = std::move(sampling);
              d.parameters =
-                 parameters.is_none() ? nlohmann::json::object() : from_python(parameters);
+                 parameters.is_none() ? Provenance::object() : provenance_from_python(parameters);
              return d;
            }),
            py::arg("kind"), py::arg("axes"), py::arg("values") = py::none(), py::arg("method") = "",
@@ -156,7 +156,7 @@ void bind_grid(py::module_& m) {
           [](const GridDensity& d) {
             return d.parameters.is_null() ? py::object(py::dict()) : to_python(d.parameters);
           },
-          [](GridDensity& d, py::object p) { d.parameters = from_python(p); },
+          [](GridDensity& d, py::object p) { d.parameters = provenance_from_python(p); },
           "Every parameter the method used, as a dict (a copy; assign a dict to change it).")
       .def("size", &GridDensity::size, "Number of values (the product of the axes' counts).")
       .def(

@@ -2,6 +2,7 @@
 #include "kinerr/app/run.hpp"
 #include "common.hpp"
 #include "kinerr/app/config.hpp"
+#include "kinerr/app/output_set.hpp"
 
 namespace kinerr::python {
 
@@ -160,7 +161,7 @@ void bind_run(py::module_& m) {
           "findings",
           [](const RunResult& r) {
             nlohmann::json list = nlohmann::json::array();
-            for (const auto& f : r.findings) list.push_back(f.to_json());
+            for (const auto& f : r.findings) list.push_back(provenance_to_json(f.describe()));
             return to_python(list);
           },
           "The resolution assessment's findings (what the CLI prints as 'kinerr: warning: ...'): "
@@ -215,8 +216,26 @@ void bind_run(py::module_& m) {
   m.def("write_run_outputs", &write_run_outputs, py::arg("result"), py::arg("directory"),
         py::call_guard<py::gil_scoped_release>(),
         "Writes what the configuration's outputs enable into `directory`, as `kinerr run` does: "
-        "NAME-METHOD-GRID.npy/.json, NAME-position.png, NAME-orientation.png, NAME-report.json. "
-        "Raises OutputError.");
+        "NAME-METHOD-GRID.npy/.json, NAME-position.png, NAME-orientation.png, NAME-report.json, "
+        "then NAME-manifest.json, last, which marks the set whole. Returns the file names, the "
+        "manifest last. Raises OutputError.");
+  m.def(
+      "check_output_set",
+      [](const std::filesystem::path& directory, const std::string& name) {
+        const OutputSetCheck check = kinerr::check_output_set(directory, name);
+        py::list files;
+        for (const OutputFile& f : check.files)
+          files.append(py::dict(py::arg("name") = f.name, py::arg("size") = f.size,
+                                py::arg("sha256") = f.sha256));
+        return py::dict(py::arg("complete") = check.complete, py::arg("problem") = check.problem,
+                        py::arg("files") = files);
+      },
+      py::arg("directory"), py::arg("name"),
+      "Whether output set NAME in `directory` is whole: its NAME-manifest.json is valid and every "
+      "file it lists has the listed size and SHA-256. A dict with 'complete', 'problem' (empty "
+      "when complete) and 'files'; a directory without the manifest is an unfinished set.");
+  m.def("find_output_sets", &find_output_sets, py::arg("directory"),
+        "Names of the output sets whose manifests lie in `directory`, sorted.");
 }
 
 }  // namespace kinerr::python

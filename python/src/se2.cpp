@@ -104,7 +104,7 @@ void bind_models(py::module_& m) {
       .def(
           "__repr__",
           [](const AngleErrorModel& self) {
-            return "<kinerr joint error " + self.describe().dump() + ">";
+            return "<kinerr joint error " + provenance_to_json(self.describe()).dump() + ">";
           },
           "Family and parameters.");
 
@@ -183,11 +183,11 @@ void bind_chain(py::module_& m) {
           [](const SE2Link& self) {
             return "SE2Link(length=" + repr_double(self.length) +
                    ", nominal_angle=" + repr_double(self.nominal_angle) + ", joint_error=" +
-                   (self.joint_error ? self.joint_error->describe().dump() : std::string("None")) +
-                   (self.length_error ? ", length_error=" + self.length_error->describe().dump()
+                   (self.joint_error ? provenance_to_json(self.joint_error->describe()).dump() : std::string("None")) +
+                   (self.length_error ? ", length_error=" + provenance_to_json(self.length_error->describe()).dump()
                                       : std::string()) +
                    (self.end_frame_error
-                        ? ", end_frame_error=" + self.end_frame_error->describe().dump()
+                        ? ", end_frame_error=" + provenance_to_json(self.end_frame_error->describe()).dump()
                         : std::string()) +
                    ")";
           },
@@ -234,7 +234,7 @@ void bind_chain(py::module_& m) {
           "__len__", [](const SE2Chain& self) { return self.links.size(); }, "Number of links.")
       .def(
           "__repr__",
-          [](const SE2Chain& self) { return "<kinerr SE2Chain " + self.describe().dump() + ">"; },
+          [](const SE2Chain& self) { return "<kinerr SE2Chain " + provenance_to_json(self.describe()).dump() + ">"; },
           "The chain's description.");
 
   m.def("paper_chain", &paper_chain, py::arg("sigma2"), py::arg("link_count") = 3,

@@ -76,13 +76,22 @@ def test_run_densities(result):
 
 
 def test_write_run_outputs(result, tmp_path):
-    kinerr.write_run_outputs(result, tmp_path)
+    files = kinerr.write_run_outputs(result, tmp_path)
     stored = np.load(tmp_path / "three-link-fourier-cartesian.npy")
     np.testing.assert_array_equal(stored, result.density("fourier", "cartesian").values)
     sidecar = json.loads((tmp_path / "three-link-fourier-cartesian.json").read_text())
     assert [a["name"] for a in sidecar["axes"]] == ["x", "y"]
     assert (tmp_path / "three-link-position.png").read_bytes()[:4] == b"\x89PNG"
     assert json.loads((tmp_path / "three-link-report.json").read_text())["run"] == "three-link"
+    # The manifest, written last, marks the set whole; an altered file makes it unfinished.
+    assert kinerr.find_output_sets(tmp_path) == ["three-link"]
+    check = kinerr.check_output_set(tmp_path, "three-link")
+    assert check["complete"], check["problem"]
+    assert sorted(f["name"] for f in check["files"]) == sorted(files[:-1])
+    assert files[-1] == "three-link-manifest.json"
+    with open(tmp_path / "three-link-report.json", "a") as report:
+        report.write(" ")
+    assert not kinerr.check_output_set(tmp_path, "three-link")["complete"]
     with pytest.raises(kinerr.OutputError):
         kinerr.write_run_outputs(result, tmp_path / "three-link-report.json")
 

@@ -12,6 +12,7 @@
 #include <string_view>
 #include <system_error>
 
+#include "kinerr/app/provenance_json.hpp"
 #include "kinerr/core/errors.hpp"
 
 namespace kinerr {
@@ -323,13 +324,14 @@ nlohmann::json density_sidecar(const GridDensity& density, const nlohmann::json&
   j["axes"] = nlohmann::json::array();
   std::vector<std::size_t> shape;
   for (const Axis& axis : density.axes) {
-    j["axes"].push_back(axis.to_json());
+    j["axes"].push_back(provenance_to_json(axis.describe()));
     shape.push_back(axis.count);
   }
   j["normalisation"] = density.normalisation();
   j["sampling"] = density.sampling;
   j["method"] = density.method;
-  j["parameters"] = density.parameters.is_null() ? nlohmann::json::object() : density.parameters;
+  j["parameters"] = density.parameters.is_null() ? nlohmann::json::object()
+                                                 : provenance_to_json(density.parameters);
   j["shape"] = shape;
   j["dtype"] = "float64";
   j["order"] = "C";

@@ -4,15 +4,14 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cmath>
 #include <iomanip>
 #include <limits>
 #include <memory>
 #include <numbers>
-#include <random>
 #include <sstream>
 
+#include "kinerr/app/io.hpp"
 #include "kinerr/core/errors.hpp"
 
 namespace kinerr {
@@ -386,32 +385,22 @@ class Sampler {
 // ---------------------------------------------------------------------------------------------
 // Writing.
 
-std::filesystem::path temporary_sibling(const std::filesystem::path& path) {
-  static std::atomic<unsigned> counter{0};
-  std::random_device device;
-  std::ostringstream name;
-  name << "." << path.filename().string() << ".tmp-" << std::hex << device() << "-" << counter++;
-  return path.parent_path() / name.str();
+cairo_status_t append_png_bytes(void* closure, const unsigned char* data, unsigned int length) {
+  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+  return CAIRO_STATUS_SUCCESS;
 }
 
-// Temporary file in the same directory, then rename: readers never see a half-written PNG.
+// Encoded in memory, then written by io's one atomic writer (O_EXCL temporary, fsync, rename):
+// readers never see a half-written PNG, and a full disk leaves no temporary behind.
 void write_png_atomically(cairo_surface_t* surface, const std::filesystem::path& path) {
   if (path.empty() || !path.has_filename())
     throw OutputError("cannot write PNG '" + path.string() + "': not a file name");
-  const std::filesystem::path tmp = temporary_sibling(path);
-  std::error_code ignored;
-  const cairo_status_t status = cairo_surface_write_to_png(surface, tmp.c_str());
-  if (status != CAIRO_STATUS_SUCCESS) {
-    std::filesystem::remove(tmp, ignored);
+  std::string bytes;
+  const cairo_status_t status = cairo_surface_write_to_png_stream(surface, append_png_bytes, &bytes);
+  if (status != CAIRO_STATUS_SUCCESS)
     throw OutputError("cannot write PNG '" + path.string() +
                       "': " + cairo_status_to_string(status));
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ignored);
-    throw OutputError("cannot write PNG '" + path.string() + "': " + ec.message());
-  }
+  write_file_atomically(path, bytes);
 }
 
 void check_drawing(cairo_t* cr, const std::filesystem::path& path) {

@@ -8,7 +8,9 @@
 
 #include "kinerr/core/errors.hpp"
 #include "kinerr/app/io.hpp"
+#include "kinerr/app/output_set.hpp"
 #include "kinerr/app/plot.hpp"
+#include "kinerr/app/provenance_json.hpp"
 #include "kinerr/app/resources.hpp"
 #include "kinerr/se2/accuracy.hpp"
 #include "kinerr/se2/exact.hpp"
@@ -58,12 +60,12 @@ const char* method_title(const std::string& method) {
 }
 
 /// The tolerance mode's error estimate (fourier.tolerance), without its search log; null if none.
-nlohmann::json fourier_error_estimate(const RunResult& result) {
+Provenance fourier_error_estimate(const RunResult& result) {
   const auto it = result.densities.find("fourier");
   if (it == result.densities.end()) return nullptr;
   for (const auto& [grid, density] : it->second)
     if (density.parameters.contains("error_estimate")) {
-      nlohmann::json estimate = density.parameters["error_estimate"];
+      Provenance estimate = density.parameters["error_estimate"];
       estimate.erase("rationale");
       return estimate;
     }
@@ -132,7 +134,7 @@ RunResult execute_run(const RunConfig& config, const ProgressCallback& progress)
   result.config = config;
   const auto factors = factorize(config.chain);
   const auto grids = make_grids(config);
-  const nlohmann::json chain_json = config.chain.describe();
+  const Provenance chain_json = config.chain.describe();
   // Methods without their own progress report as one unit each.
   auto stage = [&](const char* task) { return std::make_unique<ProgressTracker>(progress, task, 1); };
 
@@ -143,9 +145,9 @@ RunResult execute_run(const RunConfig& config, const ProgressCallback& progress)
     SE2SpectrumPlan plan = resolution ? SE2SpectrumPlan(resolution->band_limit, resolution->quadrature)
                                       : SE2SpectrumPlan(config.fourier_spec.band_limit, config.fourier_spec.quadrature);
     plan.set_threads(config.threads);
-    nlohmann::json parameters{{"band_limit", plan.band_limit()},
-                              {"p_grid", plan.quadrature().parameters},
-                              {"chain", chain_json}};
+    Provenance parameters{{"band_limit", plan.band_limit()},
+                          {"p_grid", plan.quadrature().parameters},
+                          {"chain", chain_json}};
     if (resolution) parameters["resolution"] = resolution->rationale;
     auto& out = result.densities["fourier"];
     // fourier.frame: tool computes every density from the error factors in the nominal tool
@@ -188,7 +190,7 @@ RunResult execute_run(const RunConfig& config, const ProgressCallback& progress)
     if (accuracy.nonnegative && !accuracy.accurate())
       for (const char* name : {"cartesian", "polar"})
         if (out.count(name)) out[name] = clip_and_renormalise(out[name]);
-    if (const nlohmann::json estimate = fourier_error_estimate(result);
+    if (const Provenance estimate = fourier_error_estimate(result);
         !estimate.is_null() && !estimate["reached"].get<bool>())
       report_findings(result,
                       {{"fourier.tolerance", "error_estimate", FindingSeverity::warning,
@@ -204,8 +206,8 @@ RunResult execute_run(const RunConfig& config, const ProgressCallback& progress)
     }
     report_findings(result, assess_densities(out, expect_unit_mass, assessment), config.fourier_spec.unresolved_error);
     if (!result.findings.empty()) {
-      parameters["warnings"] = nlohmann::json::array();
-      for (const auto& f : result.findings) parameters["warnings"].push_back(f.to_json());
+      parameters["warnings"] = Provenance::array();
+      for (const auto& f : result.findings) parameters["warnings"].push_back(f.describe());
     }
     for (auto& [name, density] : out) density.parameters.update(parameters);
     result.seconds["fourier"] = seconds_since(start);
@@ -315,7 +317,7 @@ std::string format_summary(const RunResult& result) {
   for (const auto& [method, seconds] : result.seconds)
     out << "  " << std::left << std::setw(22) << method << " time " << std::fixed << std::setprecision(1)
         << seconds * 1e3 << " ms\n" << std::defaultfloat << std::setprecision(4);
-  if (const nlohmann::json estimate = fourier_error_estimate(result); !estimate.is_null())
+  if (const Provenance estimate = fourier_error_estimate(result); !estimate.is_null())
     out << "  fourier L1 error estimate (plane) " << estimate["l1"].get<double>() << " for tolerance "
         << estimate["tolerance"].get<double>() << (estimate["reached"].get<bool>() ? "" : " (NOT reached)") << "\n";
   for (const auto& f : result.findings)
@@ -337,17 +339,18 @@ std::string format_summary(const RunResult& result) {
   return out.str();
 }
 
-void write_run_outputs(const RunResult& result, const std::filesystem::path& directory) {
+std::vector<std::string> write_run_outputs(const RunResult& result, const std::filesystem::path& directory) {
   const RunConfig& config = result.config;
-  std::error_code ec;
-  std::filesystem::create_directories(directory, ec);
-  if (ec) throw OutputError(directory.string() + ": cannot create the directory: " + ec.message());
   const std::string stem = config.name;
+  OutputSet set(directory, stem);  // app/output_set.hpp: the manifest, written last, marks it whole
   if (config.outputs.npy)
     for (const auto& [method, grids] : result.densities)
-      for (const auto& [grid, density] : grids)
+      for (const auto& [grid, density] : grids) {
         write_density(directory / (stem + "-" + method + "-" + grid), density,
                       {{"run", config.name}, {"grid_name", grid}});
+        set.add(stem + "-" + method + "-" + grid + ".npy");
+        set.add(stem + "-" + method + "-" + grid + ".json");
+      }
   if (config.outputs.png) {
     DensityFigure figure;
     figure.title = config.name + ": end-effector position density";
@@ -369,28 +372,37 @@ void write_run_outputs(const RunResult& result, const std::filesystem::path& dir
         figure.contours.push_back({h.level, label.str()});
       }
     figure.polylines.push_back({nominal_arm(config.chain), true, "nominal arm"});
-    if (!figure.panels.empty()) write_density_figure(directory / (stem + "-position.png"), figure);
+    if (!figure.panels.empty()) {
+      write_density_figure(directory / (stem + "-position.png"), figure);
+      set.add(stem + "-position.png");
+    }
     std::vector<OrientationCurve> curves;
     for (const auto& [method, grids] : result.densities)
       if (auto g = grids.find("orientation"); g != grids.end()) curves.push_back({&g->second, method_title(method)});
-    if (!curves.empty())
+    if (!curves.empty()) {
       write_orientation_figure(directory / (stem + "-orientation.png"), config.name + ": orientation density", curves);
+      set.add(stem + "-orientation.png");
+    }
   }
   if (config.outputs.report) {
     nlohmann::json report{{"run", config.name},
-                          {"chain", config.chain.describe()},
+                          {"chain", provenance_to_json(config.chain.describe())},
                           {"seconds", result.seconds},
                           {"comparison", compare_methods(result)}};
-    if (const nlohmann::json estimate = fourier_error_estimate(result); !estimate.is_null())
-      report["fourier_error_estimate"] = estimate;
+    if (const Provenance estimate = fourier_error_estimate(result); !estimate.is_null())
+      report["fourier_error_estimate"] = provenance_to_json(estimate);
     report["warnings"] = nlohmann::json::array();
-    for (const auto& f : result.findings) report["warnings"].push_back(f.to_json());
+    for (const auto& f : result.findings) report["warnings"].push_back(provenance_to_json(f.describe()));
     if (result.queries)
-      report["queries"] = queries_to_json(*config.queries, *result.queries,
-                                          result.query_monte_carlo ? &*result.query_monte_carlo : nullptr,
-                                          {config.chain.length_unit, config.angle_unit});
+      report["queries"] = provenance_to_json(describe_queries(
+          *config.queries, *result.queries, result.query_monte_carlo ? &*result.query_monte_carlo : nullptr,
+          {config.chain.length_unit, config.angle_unit}));
     write_file_atomically(directory / (stem + "-report.json"), report.dump(2) + "\n");
+    set.add(stem + "-report.json");
   }
+  std::vector<std::string> files = set.files();
+  files.push_back(set.publish());
+  return files;
 }
 
 RunConfig paper_run_config(double sigma2) {

@@ -80,8 +80,8 @@ double WrappedNormal::cdf(double e) const {
 
 double WrappedNormal::sample(Rng& rng) const { return wrap_angle(stddev_ * rng.normal()); }
 
-nlohmann::json WrappedNormal::describe() const {
-  nlohmann::json j{{"family", "wrapped_normal"}, {"stddev_rad", stddev_}};
+Provenance WrappedNormal::describe() const {
+  Provenance j{{"family", "wrapped_normal"}, {"stddev_rad", stddev_}};
   if (convention_ == Convention::paper_eq9) {
     j["convention"] = "paper_eq9";
     j["sigma2"] = parameter_;

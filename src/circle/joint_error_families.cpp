@@ -169,7 +169,7 @@ double VonMises::sample(Rng& rng) const {
   }
 }
 
-nlohmann::json VonMises::describe() const {
+Provenance VonMises::describe() const {
   return {{"family", "von_mises"},
           {"kappa", kappa_},
           {"equivalent_stddev_rad", 1.0 / std::sqrt(kappa_)}};
@@ -212,7 +212,7 @@ double UniformBacklash::sample(Rng& rng) const {
   return wrap_angle(-0.5 * width_ + rng.uniform() * width_);
 }
 
-nlohmann::json UniformBacklash::describe() const {
+Provenance UniformBacklash::describe() const {
   return {{"family", "uniform"}, {"width_rad", width_}};
 }
 
@@ -258,7 +258,7 @@ double WrappedCauchy::quantile(double u) const {
 
 double WrappedCauchy::sample(Rng& rng) const { return wrap_angle(quantile(rng.uniform())); }
 
-nlohmann::json WrappedCauchy::describe() const {
+Provenance WrappedCauchy::describe() const {
   return {{"family", "wrapped_cauchy"}, {"scale_rad", gamma_}, {"rho", rho_}};
 }
 
@@ -288,8 +288,8 @@ double ShiftedAngleError::sample(Rng& rng) const {
   return wrap_angle(base_->sample(rng) + offset_);
 }
 
-nlohmann::json ShiftedAngleError::describe() const {
-  nlohmann::json j = base_->describe();
+Provenance ShiftedAngleError::describe() const {
+  Provenance j = base_->describe();
   j["offset_rad"] = offset_;
   return j;
 }
@@ -344,8 +344,8 @@ double MixtureAngleError::sample(Rng& rng) const {
   return components_[std::min(k, components_.size() - 1)].model->sample(rng);
 }
 
-nlohmann::json MixtureAngleError::describe() const {
-  nlohmann::json j{{"family", "mixture"}};
+Provenance MixtureAngleError::describe() const {
+  Provenance j{{"family", "mixture"}};
   for (const auto& c : components_)
     j["components"].push_back({{"weight", c.weight}, {"model", c.model->describe()}});
   return j;
@@ -464,7 +464,7 @@ double EmpiricalAngleError::sample(Rng& rng) const {
   return wrap_angle(samples_[j] + bandwidth_ * rng.normal());
 }
 
-nlohmann::json EmpiricalAngleError::describe() const {
+Provenance EmpiricalAngleError::describe() const {
   double sum = 0.0, sum2 = 0.0;
   for (double s : samples_) {
     sum += s;

@@ -28,7 +28,7 @@ void Axis::validate() const {
   if (!std::isfinite(step) || !(step > 0.0)) throw InvalidInput(name + ".step", "must be finite and > 0");
 }
 
-nlohmann::json Axis::to_json() const {
+Provenance Axis::describe() const {
   return {{"name", name}, {"unit", unit}, {"start", start}, {"step", step}, {"count", count}};
 }
 

@@ -76,8 +76,8 @@ std::string RadialWindow::name() const {
   return "none";
 }
 
-nlohmann::json RadialWindow::describe() const {
-  nlohmann::json j{{"kind", name()}};
+Provenance RadialWindow::describe() const {
+  Provenance j{{"kind", name()}};
   if (kind == WindowKind::exponential) {
     j["alpha"] = alpha;
     j["order"] = order;
@@ -396,8 +396,8 @@ double SingularTerm::radial(int m, double r) const {
   return q[m] / (pi * std::sqrt(r * radius));
 }
 
-nlohmann::json SingularTerm::describe() const {
-  nlohmann::json j{{"kind", kind == Kind::sonine ? "sonine" : "logarithmic"},
+Provenance SingularTerm::describe() const {
+  Provenance j{{"kind", kind == Kind::sonine ? "sonine" : "logarithmic"},
                    {"radius", radius},
                    {"origin", origin}};
   if (kind == Kind::sonine) j["exponent"] = exponent;
@@ -463,8 +463,8 @@ double SingularExpansion::value(double r, double phi) const {
   return sum / (2 * pi);
 }
 
-nlohmann::json SingularExpansion::describe() const {
-  nlohmann::json j{{"terms", nlohmann::json::array()}};
+Provenance SingularExpansion::describe() const {
+  Provenance j{{"terms", Provenance::array()}};
   for (const auto& t : terms) j["terms"].push_back(t.describe());
   if (!note.empty()) j["note"] = note;
   return j;
@@ -622,7 +622,7 @@ void AccuracyOptions::validate() const {
   window.validate();
 }
 
-nlohmann::json AccuracyOptions::describe() const {
+Provenance AccuracyOptions::describe() const {
   return {{"band_limit", band_limit},       {"p_max", p_max},
           {"window", window.describe()},    {"boundary_correction", boundary_correction},
           {"clamp_support", clamp_support}, {"synthesis_tolerance", synthesis_tolerance}};
@@ -767,7 +767,7 @@ struct SE2AccuratePosition::Impl {
   RadialQuadrature quadrature;
   Eigen::MatrixXcd weights;  // W(k, n) = mu_k i^-n (-1)^n row(k, n): a_n(r) = sum_k W J_n(p_k r)
   ChebyshevTable table;
-  nlohmann::json description;
+  Provenance description;
 
   void direct(double r, cd* out) const {
     const int band = options.band_limit;
@@ -878,7 +878,7 @@ SE2AccuratePosition::SE2AccuratePosition(const SE2Chain& chain, const AccuracyOp
       s.canonical ? "canonical (exact joints, base and tool folded in)" : "world";
   s.description["singular_terms"] = s.singular.describe();
   s.description["support_radius"] =
-      std::isfinite(s.support) ? nlohmann::json(s.support) : nlohmann::json("none");
+      std::isfinite(s.support) ? Provenance(s.support) : Provenance("none");
   s.description["radial_table"] = {{"panels", s.table.edges().size() - 1},
                                    {"points", s.table.points()},
                                    {"chebyshev_points_per_panel", kChebyshevPoints}};
@@ -1034,7 +1034,7 @@ const SingularExpansion& SE2AccuratePosition::singular_terms() const { return im
 std::size_t SE2AccuratePosition::node_count() const { return impl_->quadrature.size(); }
 std::size_t SE2AccuratePosition::table_points() const { return impl_->table.points(); }
 double SE2AccuratePosition::support_radius() const { return impl_->support; }
-nlohmann::json SE2AccuratePosition::describe() const { return impl_->description; }
+Provenance SE2AccuratePosition::describe() const { return impl_->description; }
 
 GridDensity clip_and_renormalise(const GridDensity& density) {
   GridDensity out = density;
@@ -1142,7 +1142,7 @@ ControlledPosition controlled_position(const SE2Chain& chain, double tolerance, 
                                   "smallest M with sum_joints sum_{|n|>M} |c_n| <= 0.1 tol "
                                   "(run) and <= 1e-3 tol (check)"},
                                  {"tail_bound", bound}};
-  res.rationale["steps"] = nlohmann::json::array();
+  res.rationale["steps"] = Provenance::array();
   while (true) {
     AccuracyOptions check = options;
     check.p_max = 2.0 * options.p_max;
@@ -1170,13 +1170,13 @@ ControlledPosition controlled_position(const SE2Chain& chain, double tolerance, 
   return result;
 }
 
-nlohmann::json accurate_position_densities(const SE2Chain& chain, int band_limit,
+Provenance accurate_position_densities(const SE2Chain& chain, int band_limit,
                                            const FourierAccuracySpec& spec,
                                            const std::map<std::string, GridDensity>& grids,
                                            std::map<std::string, GridDensity>& out) {
-  nlohmann::json summary;
+  Provenance summary;
   std::shared_ptr<const SE2AccuratePosition> density;
-  nlohmann::json estimate;
+  Provenance estimate;
   if (spec.tolerance) {
     ControlledPosition controlled = controlled_position(chain, *spec.tolerance);
     density = controlled.density;

@@ -357,14 +357,14 @@ double SE2Chain::reach() const {
   return sum;
 }
 
-nlohmann::json SE2Chain::describe() const {
-  nlohmann::json j;
+Provenance SE2Chain::describe() const {
+  Provenance j;
   j["length_unit"] = length_unit;
   j["base"] = {base.x(), base.y(), base.theta()};
   j["tool"] = {tool.x(), tool.y(), tool.theta()};
   for (const auto& link : links) {
-    nlohmann::json l{{"length", link.length}, {"nominal_angle_rad", link.nominal_angle}};
-    l["joint_error"] = link.joint_error ? link.joint_error->describe() : nlohmann::json("exact");
+    Provenance l{{"length", link.length}, {"nominal_angle_rad", link.nominal_angle}};
+    l["joint_error"] = link.joint_error ? link.joint_error->describe() : Provenance("exact");
     if (link.length_error) l["length_error"] = link.length_error->describe();
     if (link.end_frame_error) l["end_frame_error"] = link.end_frame_error->describe();
     j["links"].push_back(l);

@@ -80,7 +80,7 @@ const char* to_string(FindingSeverity severity) {
   return "?";
 }
 
-nlohmann::json ResolutionFinding::to_json() const {
+Provenance ResolutionFinding::describe() const {
   return {{"field", field},     {"check", check}, {"severity", kinerr::to_string(severity)},
           {"message", message}, {"value", value}, {"limit", limit}};
 }

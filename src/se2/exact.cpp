@@ -153,10 +153,10 @@ std::size_t CanonicalChain::position_joints() const {
   return count;
 }
 
-nlohmann::json CanonicalChain::describe() const {
-  nlohmann::json j{{"base", {base.x(), base.y(), base.theta()}},
+Provenance CanonicalChain::describe() const {
+  Provenance j{{"base", {base.x(), base.y(), base.theta()}},
                    {"final_rotation_rad", final_rotation}};
-  j["joints"] = nlohmann::json::array();
+  j["joints"] = Provenance::array();
   for (const auto& joint : joints)
     j["joints"].push_back({{"nominal_rad", joint.nominal},
                            {"length", joint.length},

@@ -164,8 +164,8 @@ class PositionIntegral {
   std::size_t omega_nodes_ = 0;
 };
 
-nlohmann::json describe(const SE2Gaussian& g) {
-  nlohmann::json cov = nlohmann::json::array();
+Provenance describe(const SE2Gaussian& g) {
+  Provenance cov = Provenance::array();
   for (int i = 0; i < 3; ++i)
     cov.push_back({g.covariance(i, 0), g.covariance(i, 1), g.covariance(i, 2)});
   return {{"mean", {g.mean.x(), g.mean.y(), g.mean.theta()}}, {"covariance", cov}};
@@ -305,7 +305,7 @@ GridDensity gaussian_density(const SE2Gaussian& gaussian, const GridDensity& gri
   const int thread_count = resolve_threads(threads);
   GridDensity out = grid;
   out.allocate();
-  nlohmann::json parameters = describe(gaussian);
+  Provenance parameters = describe(gaussian);
   const double s = gaussian.covariance(2, 2);
 
   switch (grid.kind) {

@@ -78,7 +78,7 @@ double NormalLengthError::quantile(double u) const {
 
 double NormalLengthError::sample(Rng& rng) const { return stddev_ * rng.normal(); }
 
-nlohmann::json NormalLengthError::describe() const {
+Provenance NormalLengthError::describe() const {
   return {{"family", "normal"}, {"stddev", stddev_}};
 }
 
@@ -103,7 +103,7 @@ double UniformLengthError::sample(Rng& rng) const { return (rng.uniform() - 0.5)
 
 double UniformLengthError::smoothness() const { return std::numeric_limits<double>::infinity(); }
 
-nlohmann::json UniformLengthError::describe() const {
+Provenance UniformLengthError::describe() const {
   return {{"family", "uniform"}, {"width", width_}};
 }
 
@@ -124,7 +124,7 @@ void FrameErrorSamples::validate() const {
     throw InvalidInput("end_frame_error.angle_smoothing", "must be finite and >= 0");
 }
 
-nlohmann::json FrameErrorSamples::describe() const {
+Provenance FrameErrorSamples::describe() const {
   double mx = 0, my = 0, mt = 0;
   for (const SE2& g : samples) {
     mx += g.x();

@@ -803,27 +803,27 @@ std::vector<QueryComparison> compare_queries(const QuerySpec& spec, const QueryA
   return out;
 }
 
-nlohmann::json queries_to_json(const QuerySpec& spec, const QueryAnswers& a,
+Provenance describe_queries(const QuerySpec& spec, const QueryAnswers& a,
                                const QueryMonteCarlo* mc, const ReportUnits& units) {
   const double ang = units.rad_to_angle();
-  nlohmann::json j;
+  Provenance j;
   j["units"] = {{"length", units.length}, {"angle", units.angle}};
   j["target"] = {
       {"x", spec.target.x()}, {"y", spec.target.y()}, {"theta", spec.target.theta() * ang}};
   j["frame"] = {{"x", a.frame.x()}, {"y", a.frame.y()}, {"theta", a.frame.theta() * ang}};
   j["seconds"] = a.seconds;
-  auto attach = [&](nlohmann::json& entry, double fourier, const Estimate& e) {
+  auto attach = [&](Provenance& entry, double fourier, const Estimate& e) {
     entry["monte_carlo"] = e.value;
     entry["standard_error"] = e.standard_error;
     entry["z"] = (fourier - e.value) / std::max(e.standard_error, 1e-300);
   };
   for (std::size_t i = 0; i < a.disc.size(); ++i) {
-    nlohmann::json e{{"eps", a.disc[i].eps}, {"probability", a.disc[i].probability}};
+    Provenance e{{"eps", a.disc[i].eps}, {"probability", a.disc[i].probability}};
     if (mc) attach(e, a.disc[i].probability, mc->disc[i]);
     j["disc"].push_back(e);
   }
   for (std::size_t i = 0; i < a.joint.size(); ++i) {
-    nlohmann::json e{{"eps", a.joint[i].eps},
+    Provenance e{{"eps", a.joint[i].eps},
                      {"delta", a.joint[i].delta * ang},
                      {"probability", a.joint[i].probability},
                      {"period", a.joint[i].period * ang},
@@ -833,7 +833,7 @@ nlohmann::json queries_to_json(const QuerySpec& spec, const QueryAnswers& a,
     j["joint"].push_back(e);
   }
   for (std::size_t i = 0; i < a.radii.size(); ++i) {
-    nlohmann::json e{{"probability", a.radii[i].probability}, {"radius", a.radii[i].radius}};
+    Provenance e{{"probability", a.radii[i].probability}, {"radius", a.radii[i].radius}};
     if (mc) {
       e["monte_carlo_probability_within"] = mc->radii[i].value;
       e["standard_error"] = mc->radii[i].standard_error;
@@ -843,7 +843,7 @@ nlohmann::json queries_to_json(const QuerySpec& spec, const QueryAnswers& a,
     j["radii"].push_back(e);
   }
   for (std::size_t i = 0; i < a.hdr.size(); ++i) {
-    nlohmann::json e{{"probability", a.hdr[i].probability},
+    Provenance e{{"probability", a.hdr[i].probability},
                      {"level", a.hdr[i].level},
                      {"area", a.hdr[i].area},
                      {"cells", a.hdr[i].cells},
@@ -858,7 +858,7 @@ nlohmann::json queries_to_json(const QuerySpec& spec, const QueryAnswers& a,
   if (spec.moments) {
     const auto& m = a.moments;
     const double circular_mean = spec.target.theta() + std::arg(m.orientation);
-    nlohmann::json e{
+    Provenance e{
         {"support_radius", m.radius},
         {"mean", {m.mean.x(), m.mean.y()}},
         {"covariance",

@@ -188,7 +188,7 @@ Resolution choose_resolution(const SE2Chain& chain, double tolerance) {
   constexpr double kProbeGrowth = 1.25;
   constexpr int kMaxProbes = 25;  // p_max up to 265 p_gauss
   double p_max = p_gauss;
-  nlohmann::json probes = nlohmann::json::array();
+  Provenance probes = Provenance::array();
   double magnitude = row_magnitude(p_max);
   probes.push_back({p_max, magnitude});
   for (int probe = 0;; ++probe) {

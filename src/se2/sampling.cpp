@@ -425,7 +425,7 @@ constexpr std::size_t kCountMemoryBudget = std::size_t{1} << 30;
 void finish_grids(std::span<GridDensity> grids, const GridSet& set,
                   const std::vector<double>& cell_weight, const std::vector<double>& outside,
                   double total_weight, const std::string& method,
-                  const nlohmann::json& parameters) {
+                  const Provenance& parameters) {
   for (std::size_t k = 0; k < grids.size(); ++k) {
     GridDensity& grid = grids[k];
     for (std::size_t i = 0; i < grid.values.size(); ++i)
@@ -570,7 +570,7 @@ void run_monte_carlo(const ChainPlan& plan, std::span<GridDensity> grids,
     outside_weight[k] = static_cast<double>(sum);
   }
 
-  nlohmann::json parameters{{"samples", options.samples},
+  Provenance parameters{{"samples", options.samples},
                             {"seed", options.seed},
                             {"block_size", kMonteCarloBlockSize},
                             {"blocks", blocks},
@@ -722,7 +722,7 @@ void brute_force(std::span<const SE2FactorPtr> factors, std::span<GridDensity> g
   std::vector<double> cell_sums(set.total_cells), outside_sums(grid_count);
   for (std::size_t i = 0; i < set.total_cells; ++i) cell_sums[i] = cell_weight[i].value();
   for (std::size_t k = 0; k < grid_count; ++k) outside_sums[k] = outside_weight[k].value();
-  nlohmann::json parameters{
+  Provenance parameters{
       {"samples_per_factor", k_values},
       {"random_factors", random_count},
       {"poses", poses},

@@ -1,34 +1,32 @@
-// The paper's three-link arm (section 4) through an installed kinerr: a YAML configuration in,
-// the end-effector position and orientation densities out, checked against what they must be.
+// The paper's three-link arm (section 4) through an installed kinerr::kinerr (the numerics
+// alone): plan a spectrum, synthesise the end-effector position and orientation densities, and
+// check what they must be.
 #include <cmath>
 #include <cstdio>
 
-#include <kinerr/app/config.hpp>
 #include <kinerr/core/grid.hpp>
-#include <kinerr/app/run.hpp>
-
-// The arm as `kinerr run` reads it (docs/config.md).
-constexpr const char* kArm = R"(
-name: paper-sigma2-0.1
-units: {length: m, angle: deg}
-chain:
-  links:
-    - {length: 1, nominal_angle: 30, joint_error: {family: wrapped_normal_paper_eq9, sigma2: 0.1}}
-  repeat: 3
-fourier:
-  band_limit: 10
-  p_grid: {rule: trapezoid, step: 0.2, count: 300}
-methods: {fourier: true}
-grids:
-  polar: {r_max: 3.5, r_count: 140, phi_count: 180}
-  orientation: {count: 90}
-)";
+#include <kinerr/se2/chain.hpp>
+#include <kinerr/se2/spectrum.hpp>
+#include <kinerr/se2/synthesis.hpp>
 
 int main() {
-  const kinerr::RunConfig config = kinerr::parse_run_config(kArm, "arm.yaml");
-  const kinerr::RunResult result = kinerr::execute_run(config);
-  const double position_mass = kinerr::total_mass(result.densities.at("fourier").at("polar"));
-  const double angle_mass = kinerr::total_mass(result.densities.at("fourier").at("orientation"));
+  // Three unit links at 30 deg, wrapped-normal joints with the paper's sigma2 = 0.1 (eq. 9).
+  const kinerr::SE2Chain chain = kinerr::paper_chain(0.1);
+  const auto factors = kinerr::factorize(chain);
+  // Band limit 10, trapezoid p-grid k dp (dp = 0.2, k = 0..300) with the p = 0 end correction.
+  const kinerr::SE2SpectrumPlan plan(10, kinerr::RadialQuadrature::trapezoid(0.2, 300));
+  // p(r, phi) at cell centres r_j = (j + 1/2) dr (dr = 3.5 / 140), phi_l = 2 pi l / 180.
+  constexpr double kRadius = 3.5;
+  constexpr std::size_t kRadialCount = 140;
+  const double dr = kRadius / static_cast<double>(kRadialCount);
+  const kinerr::GridDensity polar_grid =
+      kinerr::make_polar_grid(0.5 * dr, dr, kRadialCount, 180, "m");
+  const kinerr::GridDensity position =
+      kinerr::SE2PolarSynthesis(plan, polar_grid).execute(plan.position_row(factors));
+  const kinerr::GridDensity orientation = kinerr::orientation_marginal(
+      plan.orientation_coefficients(factors), kinerr::make_orientation_grid(90));
+  const double position_mass = kinerr::total_mass(position);
+  const double angle_mass = kinerr::total_mass(orientation);
   std::printf("mass of p(x, y) over r < 3.5: %.6f, of p(theta): %.15f\n", position_mass,
               angle_mass);
   // The arm reaches r <= 3, so p(x, y) integrates to 1 over the disc up to the ringing that the

@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -55,9 +56,10 @@ nlohmann::json compare_methods(const RunResult& result);
 std::string format_summary(const RunResult& result);
 
 /// Writes the outputs the configuration enables into `directory`: STEM.npy/.json per density
-/// (STEM = NAME-METHOD-GRID), NAME-position.png, NAME-orientation.png and NAME-report.json.
-/// @throws OutputError.
-void write_run_outputs(const RunResult& result, const std::filesystem::path& directory);
+/// (STEM = NAME-METHOD-GRID), NAME-position.png, NAME-orientation.png and NAME-report.json, then
+/// NAME-manifest.json, last, which marks the set whole (app/output_set.hpp). Returns the names of
+/// the files written, the manifest last. @throws OutputError.
+std::vector<std::string> write_run_outputs(const RunResult& result, const std::filesystem::path& directory);
 
 /// The paper's section-4 example as a configuration: three unit links, theta0 = 30 deg,
 /// wrapped-normal joints in the paper's eq. 9 convention with parameter sigma2, M = 10,

@@ -10,7 +10,7 @@
 #include <memory>
 #include <string>
 
-#include <nlohmann/json.hpp>
+#include "kinerr/core/provenance.hpp"
 
 #include "kinerr/core/random.hpp"
 
@@ -31,7 +31,7 @@ class AngleErrorModel {
   /// One draw of e, wrapped to [-pi, pi).
   virtual double sample(Rng& rng) const = 0;
   /// Family name and parameters, for reports and JSON sidecars.
-  virtual nlohmann::json describe() const = 0;
+  virtual Provenance describe() const = 0;
 };
 
 using AngleErrorModelPtr = std::shared_ptr<const AngleErrorModel>;
@@ -59,7 +59,7 @@ class WrappedNormal final : public AngleErrorModel {
   std::complex<double> fourier_coefficient(int n) const override;
   double cdf(double e) const override;
   double sample(Rng& rng) const override;
-  nlohmann::json describe() const override;
+  Provenance describe() const override;
 
  private:
   WrappedNormal(double stddev, Convention convention, double parameter)

@@ -33,7 +33,7 @@ class VonMises final : public AngleErrorModel {
   std::complex<double> fourier_coefficient(int n) const override;
   double cdf(double e) const override;
   double sample(Rng& rng) const override;
-  nlohmann::json describe() const override;
+  Provenance describe() const override;
 
  private:
   double kappa_;
@@ -57,7 +57,7 @@ class UniformBacklash final : public AngleErrorModel {
   double cdf(double e) const override;
   double quantile(double u) const override;
   double sample(Rng& rng) const override;
-  nlohmann::json describe() const override;
+  Provenance describe() const override;
 
  private:
   double width_;
@@ -80,7 +80,7 @@ class WrappedCauchy final : public AngleErrorModel {
   double cdf(double e) const override;
   double quantile(double u) const override;
   double sample(Rng& rng) const override;
-  nlohmann::json describe() const override;
+  Provenance describe() const override;
 
  private:
   explicit WrappedCauchy(double gamma);
@@ -99,7 +99,7 @@ class ShiftedAngleError final : public AngleErrorModel {
   std::complex<double> fourier_coefficient(int n) const override;
   double cdf(double e) const override;
   double sample(Rng& rng) const override;
-  nlohmann::json describe() const override;
+  Provenance describe() const override;
 
  private:
   AngleErrorModelPtr base_;
@@ -126,7 +126,7 @@ class MixtureAngleError final : public AngleErrorModel {
   std::complex<double> fourier_coefficient(int n) const override;
   double cdf(double e) const override;
   double sample(Rng& rng) const override;
-  nlohmann::json describe() const override;
+  Provenance describe() const override;
 
  private:
   std::vector<Component> components_;
@@ -162,7 +162,7 @@ class EmpiricalAngleError final : public AngleErrorModel {
   std::complex<double> fourier_coefficient(int n) const override;
   double cdf(double e) const override;
   double sample(Rng& rng) const override;
-  nlohmann::json describe() const override;
+  Provenance describe() const override;
 
  private:
   std::vector<double> samples_;  // wrapped to [-pi, pi)

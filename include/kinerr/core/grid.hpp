@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include "kinerr/core/provenance.hpp"
 
 namespace kinerr {
 
@@ -21,7 +21,7 @@ struct Axis {
   double value(std::size_t i) const { return start + static_cast<double>(i) * step; }
   /// @throws InvalidInput (naming `name`) if count == 0, step <= 0 or values are not finite.
   void validate() const;
-  nlohmann::json to_json() const;
+  Provenance describe() const;
   bool operator==(const Axis&) const = default;
 };
 
@@ -44,7 +44,7 @@ struct GridDensity {
   std::vector<double> values;
   std::string method;            ///< "fourier", "brute_force", "monte_carlo", "exact"
   std::string sampling;          ///< "point values" or "cell averages (histogram)"
-  nlohmann::json parameters;     ///< every parameter the method used
+  Provenance parameters;     ///< every parameter the method used
 
   std::size_t size() const;
   /// Allocates values (zeros) for the axes; @throws ResourceLimit past kMaxGridValues.

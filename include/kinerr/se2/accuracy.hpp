@@ -28,7 +28,7 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <nlohmann/json.hpp>
+#include "kinerr/core/provenance.hpp"
 
 #include "kinerr/core/grid.hpp"
 #include "kinerr/se2/chain.hpp"
@@ -60,7 +60,7 @@ struct RadialWindow {
   /// Smallest q beyond which w(q) < 1e-18 (1 for none and hann).
   double support() const;
   std::string name() const;
-  nlohmann::json describe() const;
+  Provenance describe() const;
   /// "none", "hann", "exponential", "erfc" with default parameters.
   /// @throws InvalidInput ("window") for other names or parameters out of range
   /// (alpha in (0, 745], order in [1, 64], centre in (0, 1), width in (0, 1)).
@@ -107,7 +107,7 @@ struct SingularTerm {
 
   double transform(int m, double p) const;  ///< T_m(p), m >= 0
   double radial(int m, double r) const;     ///< g_m(r), m >= 0
-  nlohmann::json describe() const;
+  Provenance describe() const;
 };
 
 /// The singular terms subtracted from the spectrum and added back exactly.
@@ -124,7 +124,7 @@ struct SingularExpansion {
   void add_radial(double r, std::complex<double>* b) const;
   /// The density of the terms at canonical polar coordinates (r, phi).
   double value(double r, double phi) const;
-  nlohmann::json describe() const;
+  Provenance describe() const;
 };
 
 /// The leading workspace-boundary term of a canonical chain for band limit M (see the header
@@ -167,7 +167,7 @@ struct AccuracyOptions {
   /// Threads for the spectrum row (0: all hardware threads); the synthesis runs on one.
   int threads = 1;
   void validate() const;
-  nlohmann::json describe() const;
+  Provenance describe() const;
 };
 
 /// The Fourier position density of a chain at high resolution: the spectrum row of its canonical
@@ -210,7 +210,7 @@ class SE2AccuratePosition {
   std::size_t table_points() const;
   /// Radius (canonical frame) beyond which the density is zero, or +inf.
   double support_radius() const;
-  nlohmann::json describe() const;
+  Provenance describe() const;
 
  private:
   struct Impl;
@@ -232,7 +232,7 @@ struct ControlledResolution {
   double error_estimate = 0.0;
   double angular_bound = 0.0;  ///< sum over joints of sum_{|n| > M} |c_n| (a bound)
   bool reached = false;        ///< error_estimate <= tolerance
-  nlohmann::json rationale;    ///< every step of the search
+  Provenance rationale;    ///< every step of the search
 };
 
 /// Factor between the L1 distance of runs at p_max and 2 p_max and the error estimate of the
@@ -277,7 +277,7 @@ struct FourierAccuracySpec {
 /// Each density's parameters get "accuracy" (options, singular terms) and, in tolerance mode,
 /// "error_estimate" {l1, tolerance, reached, ...}. Returns a summary for reports.
 /// @throws InvalidInput as the accurate path does.
-nlohmann::json accurate_position_densities(const SE2Chain& chain, int band_limit,
+Provenance accurate_position_densities(const SE2Chain& chain, int band_limit,
                                            const FourierAccuracySpec& spec,
                                            const std::map<std::string, GridDensity>& grids,
                                            std::map<std::string, GridDensity>& out);

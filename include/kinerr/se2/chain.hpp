@@ -13,7 +13,7 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <nlohmann/json.hpp>
+#include "kinerr/core/provenance.hpp"
 
 #include "kinerr/circle/joint_error.hpp"
 #include "kinerr/core/random.hpp"
@@ -50,7 +50,7 @@ struct SE2Chain {
   /// Sum of link lengths (the workspace radius of the position density when base/tool are
   /// identities).
   double reach() const;
-  nlohmann::json describe() const;
+  Provenance describe() const;
 };
 
 /// The paper's example arm (section 4): n links of length 1, theta0 = 30 deg, wrapped-normal joints

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include "kinerr/core/provenance.hpp"
 
 #include "kinerr/core/grid.hpp"
 #include "kinerr/se2/queries.hpp"
@@ -41,7 +41,7 @@ struct ResolutionFinding {
   std::string message;  ///< one line, with the numbers it was decided from
   double value = 0.0;   ///< the measured quantity
   double limit = 0.0;   ///< the threshold it was compared with
-  nlohmann::json to_json() const;
+  Provenance describe() const;
   /// "FIELD: message"
   std::string to_string() const;
 };

@@ -19,7 +19,7 @@
 #include <memory>
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include "kinerr/core/provenance.hpp"
 
 #include "kinerr/core/grid.hpp"
 #include "kinerr/circle/joint_error.hpp"
@@ -49,7 +49,7 @@ struct CanonicalChain {
   /// Random joints that move the end position: trailing joints whose link has zero length only
   /// turn the tool and are not counted.
   std::size_t position_joints() const;
-  nlohmann::json describe() const;
+  Provenance describe() const;
 };
 
 /// The canonical form of `chain` (see the header comment). A fixed translation (h_x, h_y) after

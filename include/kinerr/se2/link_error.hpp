@@ -21,7 +21,7 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <nlohmann/json.hpp>
+#include "kinerr/core/provenance.hpp"
 
 #include "kinerr/core/random.hpp"
 #include "kinerr/se2/group.hpp"
@@ -43,7 +43,7 @@ class LengthErrorModel {
   /// Widest Gauss-Legendre panel (32 nodes) on which the density is resolved; infinity for a
   /// constant density.
   virtual double smoothness() const = 0;
-  virtual nlohmann::json describe() const = 0;
+  virtual Provenance describe() const = 0;
 };
 
 using LengthErrorModelPtr = std::shared_ptr<const LengthErrorModel>;
@@ -60,7 +60,7 @@ class NormalLengthError final : public LengthErrorModel {
   double sample(Rng& rng) const override;
   std::pair<double, double> support() const override { return {-9.0 * stddev_, 9.0 * stddev_}; }
   double smoothness() const override { return 3.0 * stddev_; }
-  nlohmann::json describe() const override;
+  Provenance describe() const override;
 
  private:
   double stddev_;
@@ -78,7 +78,7 @@ class UniformLengthError final : public LengthErrorModel {
   double sample(Rng& rng) const override;
   std::pair<double, double> support() const override { return {-0.5 * width_, 0.5 * width_}; }
   double smoothness() const override;
-  nlohmann::json describe() const override;
+  Provenance describe() const override;
 
  private:
   double width_;
@@ -97,7 +97,7 @@ struct FrameErrorSamples {
   /// @throws InvalidInput ("end_frame_error.samples", ".position_smoothing", ".angle_smoothing")
   /// for no samples, non-finite values or negative smoothing.
   void validate() const;
-  nlohmann::json describe() const;
+  Provenance describe() const;
 };
 
 using FrameErrorSamplesPtr = std::shared_ptr<const FrameErrorSamples>;

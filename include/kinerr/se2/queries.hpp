@@ -28,7 +28,7 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <nlohmann/json.hpp>
+#include "kinerr/core/provenance.hpp"
 
 #include "kinerr/core/grid.hpp"
 #include "kinerr/se2/group.hpp"
@@ -176,13 +176,13 @@ struct ReportUnits {
 };
 
 /// The answers (and, if given, the Monte Carlo estimates with z = (Fourier - MC) / SE) as JSON.
-nlohmann::json queries_to_json(const QuerySpec& spec, const QueryAnswers& answers,
+Provenance describe_queries(const QuerySpec& spec, const QueryAnswers& answers,
                                const QueryMonteCarlo* mc, const ReportUnits& units);
 /// A short table of the same.
 std::string format_queries(const QuerySpec& spec, const QueryAnswers& answers,
                            const QueryMonteCarlo* mc, const ReportUnits& units);
 
-/// Every (Fourier, Monte Carlo) pair that queries_to_json compares, with its z-score.
+/// Every (Fourier, Monte Carlo) pair that describe_queries compares, with its z-score.
 struct QueryComparison {
   std::string name;
   double fourier = 0.0, monte_carlo = 0.0, standard_error = 0.0, z = 0.0;

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <nlohmann/json.hpp>
+#include "kinerr/core/provenance.hpp"
 
 #include "kinerr/se2/chain.hpp"
 #include "kinerr/se2/spectrum.hpp"
@@ -52,7 +52,7 @@ struct Resolution {
   /// Radius (from the base frame's origin) beyond which the density is below the tolerance.
   double r_max = 0.0;
   /// The quantities the choice was made from (moments, kappa, p_max, per-rule band limits).
-  nlohmann::json rationale;
+  Provenance rationale;
 };
 
 /// Gauss-Legendre order used by choose_resolution().

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <nlohmann/json.hpp>
+#include "kinerr/core/provenance.hpp"
 
 #include "kinerr/core/bessel.hpp"
 #include "kinerr/se2/group.hpp"
@@ -65,7 +65,7 @@ struct RadialQuadrature {
   std::vector<double> nodes;
   std::vector<double> weights;
   std::string rule;  ///< "paper_uniform", "trapezoid", "gauss_legendre"
-  nlohmann::json parameters;
+  Provenance parameters;
 
   /// The paper's rule: p_k = k dp (k = 1..count), mu_k = dp p_k. Misses the p = 0 end correction
   /// and so shifts the position density by about -dp^2 / (24 pi) (docs/conventions.md).
