@@ -2,8 +2,6 @@
 // trip, numpy reading what we write, the JSON sidecar, and the atomic writer's failure modes.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -19,6 +17,7 @@
 #include "kinerr/core/errors.hpp"
 #include "kinerr/core/grid.hpp"
 #include "kinerr/app/io.hpp"
+#include "scratch_directory.hpp"
 
 namespace fs = std::filesystem;
 using kinerr::decode_npy;
@@ -26,17 +25,9 @@ using kinerr::encode_npy;
 
 namespace {
 
-/// A fresh, empty directory per test, removed afterwards.
-class IoTest : public ::testing::Test {
+/// A fresh, empty directory per test (dir_), removed afterwards.
+class IoTest : public kinerr::testing::ScratchDirectoryTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("kinerr_test_io_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
 
   static std::string read(const fs::path& path) {
     std::ifstream in(path, std::ios::binary);
@@ -52,8 +43,6 @@ class IoTest : public ::testing::Test {
     std::sort(names.begin(), names.end());
     return names;
   }
-
-  fs::path dir_;
 };
 
 std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }

@@ -66,7 +66,7 @@ TEST(LengthError, FourierMatrixIsTheMeanOfTheTranslationTransform) {
       Eigen::MatrixXcd f;
       factor->fourier_matrix(plan, k, f);
       EXPECT_TRUE(MatricesNear(f, reference, kQuadratureTol))
-          << "node " << k << " " << model->describe();
+          << "node " << k << " " << model->describe().dump();
     }
   }
 }

@@ -12,6 +12,7 @@
 #include "kinerr/app/output_set.hpp"
 #include "kinerr/app/sha256.hpp"
 #include "kinerr/core/errors.hpp"
+#include "scratch_directory.hpp"
 
 namespace fs = std::filesystem;
 
@@ -39,19 +40,11 @@ TEST(Sha256, PiecesGiveTheDigestOfTheWhole) {
   }
 }
 
-class OutputSetTest : public ::testing::Test {
+class OutputSetTest : public kinerr::testing::ScratchDirectoryTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("kinerr-output-set-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   void write(const std::string& name, const std::string& text) {
     write_file_atomically(dir_ / name, text);
   }
-  fs::path dir_;
 };
 
 TEST_F(OutputSetTest, APublishedSetIsCompleteAndListsSizesAndHashes) {

@@ -11,11 +11,11 @@
 #include <fstream>
 #include <limits>
 #include <numbers>
-#include <random>
 #include <string>
 
 #include "kinerr/core/errors.hpp"
 #include "kinerr/core/grid.hpp"
+#include "scratch_directory.hpp"
 
 namespace kinerr {
 namespace {
@@ -114,22 +114,11 @@ double max_value(const GridDensity& d) {
   return *std::max_element(d.values.begin(), d.values.end());
 }
 
-class PlotTest : public ::testing::Test {
+class PlotTest : public kinerr::testing::ScratchDirectoryTest {
  protected:
-  void SetUp() override {
-    std::random_device device;
-    dir_ = fs::temp_directory_path() /
-           ("kinerr-test-plot-" + std::to_string(device()) + "-" + std::to_string(device()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    fs::remove_all(dir_, ignored);
-  }
   std::size_t files_in_dir() const {
     return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir_), {}));
   }
-  fs::path dir_;
 };
 
 // A bump at positive x and y must appear right of and above the plot centre, with the peak colour
