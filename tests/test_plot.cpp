@@ -11,11 +11,11 @@
 #include <fstream>
 #include <limits>
 #include <numbers>
-#include <random>
 #include <string>
 
 #include "kinerr/core/errors.hpp"
 #include "kinerr/core/grid.hpp"
+#include "scratch_directory.hpp"
 
 namespace kinerr {
 namespace {
@@ -114,22 +114,11 @@ double max_value(const GridDensity& d) {
   return *std::max_element(d.values.begin(), d.values.end());
 }
 
-class PlotTest : public ::testing::Test {
+class PlotTest : public kinerr::testing::ScratchDirectoryTest {
  protected:
-  void SetUp() override {
-    std::random_device device;
-    dir_ = fs::temp_directory_path() /
-           ("kinerr-test-plot-" + std::to_string(device()) + "-" + std::to_string(device()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    fs::remove_all(dir_, ignored);
-  }
   std::size_t files_in_dir() const {
     return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir_), {}));
   }
-  fs::path dir_;
 };
 
 // A bump at positive x and y must appear right of and above the plot centre, with the peak colour
@@ -555,7 +544,9 @@ TEST_F(PlotTest, UnwritablePathThrowsOutputErrorNamingItAndLeavesNoTemporaryFile
   const GridDensity d = cartesian_bump(-1.0, 1.0, 10, 0.0, 0.0, 0.3);
   DensityFigure fig;
   fig.panels = {{&d, "d"}};
-  const fs::path missing_dir = dir_ / "no-such-dir" / "fig.png";
+  // Under a regular file: the one atomic writer (app/io.hpp) cannot create the directory.
+  std::ofstream(dir_ / "plain-file") << "x";
+  const fs::path missing_dir = dir_ / "plain-file" / "fig.png";
   try {
     write_density_figure(missing_dir, fig);
     FAIL() << "no exception";
@@ -569,14 +560,14 @@ TEST_F(PlotTest, UnwritablePathThrowsOutputErrorNamingItAndLeavesNoTemporaryFile
   fs::create_directory(occupied);
   fs::create_directory(occupied / "keep");  // a non-empty directory cannot be renamed over
   EXPECT_THROW(write_density_figure(occupied, fig), OutputError);
-  EXPECT_EQ(files_in_dir(), 1u);  // only the directory itself
+  EXPECT_EQ(files_in_dir(), 2u);  // only the directory itself and the plain file
 
   // Overwriting an existing file replaces it and leaves nothing else behind.
   const fs::path target = dir_ / "again.png";
   write_density_figure(target, fig);
   write_orientation_figure(target, "", {{&theta, "a"}});
   EXPECT_EQ(read_png(target).width, kOrientationFigureWidth);
-  EXPECT_EQ(files_in_dir(), 2u);
+  EXPECT_EQ(files_in_dir(), 3u);
 }
 
 }  // namespace

@@ -50,7 +50,7 @@ double NormalLengthError::quantile(double u) const {
 
 double NormalLengthError::sample(Rng& rng) const { return stddev_ * rng.normal(); }
 
-nlohmann::json NormalLengthError::describe() const {
+Provenance NormalLengthError::describe() const {
   return {{"family", "normal"}, {"stddev", stddev_}};
 }
 
@@ -75,7 +75,7 @@ double UniformLengthError::sample(Rng& rng) const { return (rng.uniform() - 0.5)
 
 double UniformLengthError::smoothness() const { return std::numeric_limits<double>::infinity(); }
 
-nlohmann::json UniformLengthError::describe() const {
+Provenance UniformLengthError::describe() const {
   return {{"family", "uniform"}, {"width", width_}};
 }
 

@@ -193,7 +193,7 @@ ControlledPosition controlled_position(const SE2Chain& chain, double tolerance, 
   options.band_limit = band;
   options.p_max = p;
   auto current = std::make_shared<SE2AccuratePosition>(chain, options);
-  res.rationale["steps"] = nlohmann::json::array();
+  res.rationale["steps"] = Provenance::array();
   while (true) {
     AccuracyOptions check = options;
     check.p_max = 2.0 * options.p_max;
@@ -230,14 +230,14 @@ ControlledPosition controlled_position(const SE2Chain& chain, double tolerance, 
   return result;
 }
 
-nlohmann::json accurate_position_densities(const SE2Chain& chain, int band_limit,
+Provenance accurate_position_densities(const SE2Chain& chain, int band_limit,
                                            const FourierAccuracySpec& spec,
                                            const std::map<std::string, GridDensity>& grids,
                                            std::map<std::string, GridDensity>& out) {
-  nlohmann::json summary;
+  Provenance summary;
   std::shared_ptr<const SE2AccuratePosition> density;
   std::shared_ptr<const SE2ExactDensity> exact;
-  nlohmann::json estimate;
+  Provenance estimate;
   if (spec.tolerance) {
     ControlledPosition controlled = controlled_position(chain, *spec.tolerance);
     density = controlled.density;
@@ -264,7 +264,7 @@ nlohmann::json accurate_position_densities(const SE2Chain& chain, int band_limit
   }
   summary["accuracy"] =
       density ? density->describe()
-              : nlohmann::json{{"route", "exact"}, {"canonical", exact->canonical().describe()}};
+              : Provenance{{"route", "exact"}, {"canonical", exact->canonical().describe()}};
   for (const char* name : {"cartesian", "polar"}) {
     const auto it = grids.find(name);
     if (it == grids.end()) continue;

@@ -26,7 +26,7 @@ void FrameErrorSamples::validate() const {
     throw InvalidInput("end_frame_error.angle_smoothing", "must be finite and >= 0");
 }
 
-nlohmann::json FrameErrorSamples::describe() const {
+Provenance FrameErrorSamples::describe() const {
   double mx = 0, my = 0, mt = 0;
   for (const SE2& g : samples) {
     mx += g.x();

@@ -111,12 +111,12 @@ Matrix6d SE3LinkError::xi_covariance() const {
   return c / static_cast<double>(frames_.size());
 }
 
-nlohmann::json SE3LinkError::describe() const {
+Provenance SE3LinkError::describe() const {
   if (!is_normal())
     return {{"family", "frame_samples"}, {"samples", frames_.size()}, {"source", source_}};
-  nlohmann::json cov = nlohmann::json::array();
+  Provenance cov = Provenance::array();
   for (int i = 0; i < 6; ++i) {
-    nlohmann::json row = nlohmann::json::array();
+    Provenance row = Provenance::array();
     for (int j = 0; j < 6; ++j) row.push_back(covariance_(i, j));
     cov.push_back(row);
   }
@@ -187,10 +187,10 @@ void SE3Chain::set_q(std::span<const double> q) {
   }
 }
 
-nlohmann::json SE3Chain::describe() const {
-  nlohmann::json js = nlohmann::json::array();
+Provenance SE3Chain::describe() const {
+  Provenance js = Provenance::array();
   for (const SE3Joint& j : joints) {
-    nlohmann::json d{
+    Provenance d{
         {"name", j.name}, {"type", to_string(j.type)}, {"q", j.q}, {"offset", j.offset}};
     if (j.angle_error) d["joint_error"] = j.angle_error->describe();
     if (j.length_error) d["joint_error"] = j.length_error->describe();

@@ -5,7 +5,7 @@
 #include <memory>
 #include <utility>
 
-#include <nlohmann/json.hpp>
+#include "kinerr/core/provenance.hpp"
 
 #include "kinerr/core/random.hpp"
 
@@ -25,7 +25,7 @@ class LengthErrorModel {
   /// Widest Gauss-Legendre panel (32 nodes) on which the density is resolved; infinity for a
   /// constant density.
   virtual double smoothness() const = 0;
-  virtual nlohmann::json describe() const = 0;
+  virtual Provenance describe() const = 0;
 };
 
 using LengthErrorModelPtr = std::shared_ptr<const LengthErrorModel>;
@@ -42,7 +42,7 @@ class NormalLengthError final : public LengthErrorModel {
   double sample(Rng& rng) const override;
   std::pair<double, double> support() const override { return {-9.0 * stddev_, 9.0 * stddev_}; }
   double smoothness() const override { return 3.0 * stddev_; }
-  nlohmann::json describe() const override;
+  Provenance describe() const override;
 
  private:
   double stddev_;
@@ -60,7 +60,7 @@ class UniformLengthError final : public LengthErrorModel {
   double sample(Rng& rng) const override;
   std::pair<double, double> support() const override { return {-0.5 * width_, 0.5 * width_}; }
   double smoothness() const override;
-  nlohmann::json describe() const override;
+  Provenance describe() const override;
 
  private:
   double width_;

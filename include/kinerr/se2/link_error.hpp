@@ -21,7 +21,7 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <nlohmann/json.hpp>
+#include "kinerr/core/provenance.hpp"
 
 #include "kinerr/circle/line_error.hpp"
 #include "kinerr/core/random.hpp"

@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include "kinerr/core/provenance.hpp"
 
 #include "kinerr/circle/line_error.hpp"
 #include "kinerr/core/random.hpp"
@@ -28,7 +28,7 @@ struct FrameErrorSamples {
   /// @throws InvalidInput ("end_frame_error.samples", ".position_smoothing", ".angle_smoothing")
   /// for no samples, non-finite values or negative smoothing.
   void validate() const;
-  nlohmann::json describe() const;
+  Provenance describe() const;
 };
 
 using FrameErrorSamplesPtr = std::shared_ptr<const FrameErrorSamples>;

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include "kinerr/core/provenance.hpp"
 
 #include "kinerr/circle/joint_error.hpp"
 #include "kinerr/circle/line_error.hpp"
@@ -51,7 +51,7 @@ class SE3LinkError {
   /// Mean and covariance of xi = log(G) (the given ones for a normal; the frames' sample moments).
   Vector6d xi_mean() const;
   Matrix6d xi_covariance() const;
-  nlohmann::json describe() const;
+  Provenance describe() const;
 
  private:
   Vector6d mean_ = Vector6d::Zero();
@@ -96,7 +96,7 @@ struct SE3Chain {
   std::vector<double> nominal_q() const;
   /// Sets the nominal q. @throws InvalidInput ("q") for the wrong length or non-finite values.
   void set_q(std::span<const double> q);
-  nlohmann::json describe() const;
+  Provenance describe() const;
 };
 
 /// One DH row. Standard (Denavit-Hartenberg, as in Spong): A_i = Rz(theta) Tz(d) Tx(a) Rx(alpha);
