@@ -16,6 +16,7 @@
 #include "kinerr/app/plot.hpp"
 #include "kinerr/app/resources.hpp"
 #include "kinerr/app/run.hpp"
+#include "kinerr/app/spatial.hpp"
 #include "kinerr/se2/exact.hpp"
 #include "progress_bar.hpp"
 
@@ -180,6 +181,14 @@ void prepare_output_directory(const std::filesystem::path& out_dir) {
 }
 
 int run_config(const std::filesystem::path& config_path, const std::filesystem::path& out_dir) {
+  if (kinerr::is_spatial_config_file(config_path)) {  // chain: {dh | poe | urdf}: SE(3)
+    const kinerr::SpatialRunConfig spatial = kinerr::load_spatial_config(config_path);
+    prepare_output_directory(out_dir);
+    const kinerr::SpatialRunResult result = kinerr::execute_spatial_run(spatial);
+    kinerr::write_spatial_outputs(result, out_dir);
+    std::cout << kinerr::format_spatial_summary(result) << "outputs written to " << out_dir.string() << "\n";
+    return 0;
+  }
   const kinerr::RunConfig config = with_flags(kinerr::load_run_config(config_path));
   prepare_output_directory(out_dir);
   const kinerr::RunResult result = execute_with_progress(config);

@@ -73,6 +73,8 @@ add_library(kinerr_app
   app/run.cpp
   app/io.cpp
   app/plot.cpp
+  app/spatial_config.cpp
+  app/spatial_run.cpp
 )
 add_library(kinerr::app ALIAS kinerr_app)
 set_target_properties(kinerr_app PROPERTIES EXPORT_NAME app POSITION_INDEPENDENT_CODE ON)

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "kinerr/app/csv.hpp"
+#include "kinerr/app/spatial.hpp"
 #include "kinerr/core/errors.hpp"
 #include "kinerr/circle/joint_error_families.hpp"
 #include "kinerr/se2/exact.hpp"
@@ -827,6 +828,20 @@ RunConfig load_run_config(const std::filesystem::path& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return parse_run_config(text.str(), path.string());
+}
+
+// Shared with the spatial configuration (kinerr/app/spatial.hpp).
+AngleErrorModelPtr parse_angle_error_node(const YAML::Node& node, const std::string& path, const std::string& source,
+                                          const std::string& angle_unit, const std::filesystem::path& directory) {
+  Units units;
+  units.angle = angle_unit;
+  units.angle_to_rad = angle_unit == "deg" ? std::numbers::pi / 180.0 : 1.0;
+  units.directory = directory;
+  return parse_joint_error(Field(node, path, &source), units);
+}
+
+LengthErrorModelPtr parse_length_error_node(const YAML::Node& node, const std::string& path, const std::string& source) {
+  return parse_length_error(Field(node, path, &source));
 }
 
 }  // namespace kinerr

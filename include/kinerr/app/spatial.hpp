@@ -1,0 +1,98 @@
+#pragma once
+// `kinerr run` for spatial arms (SE(3)): a YAML whose chain is a DH table (standard or modified),
+// a product of exponentials or a URDF file (docs/config.md, "Spatial arms"). The run answers the
+// tool-point ball queries by Monte Carlo (with standard errors), side by side with the Gaussian
+// orders, and the rotation-angle error by the exact SO(3) harmonic path beside Monte Carlo's.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "kinerr/circle/joint_error.hpp"
+#include "kinerr/circle/line_error.hpp"
+#include "kinerr/se3/chain.hpp"
+#include "kinerr/se3/gaussian.hpp"
+#include "kinerr/se3/queries.hpp"
+#include "kinerr/se3/sampling.hpp"
+
+namespace YAML {
+class Node;
+}
+
+namespace kinerr {
+
+/// One query: P(|x - x0| < eps), with angle error < delta when delta is given (x0: the nominal
+/// tool point unless `centre` is given).
+struct SpatialQuery {
+  double eps = 0.0;                       ///< length unit
+  std::optional<double> delta;            ///< rad
+  std::optional<Eigen::Vector3d> centre;  ///< base frame, length unit
+};
+
+struct SpatialRunConfig {
+  std::string name = "run";
+  std::string source;
+  SE3Chain chain;
+  std::string angle_unit = "deg";
+  std::string length_unit = "m";
+  std::string description;  ///< "dh standard", "dh modified", "poe", "urdf FILE"
+  SE3SamplingOptions monte_carlo;
+  std::vector<SE3GaussianOrder> gaussian_orders;
+  std::optional<int> so3_band_limit;  ///< methods.so3_orientation.band_limit
+  std::size_t angle_bins = 90;        ///< bins of the angle-error density on [0, omega_max]
+  std::optional<double> angle_max;    ///< rad; default: from the Monte Carlo sample
+  std::vector<SpatialQuery> queries;
+  bool npy = true, png = true, report = true;
+};
+
+/// True if the YAML tree's chain is spatial (has a dh, poe or urdf key).
+bool is_spatial_config(const YAML::Node& root);
+/// True if the file parses as YAML and is spatial; false for anything else (the SE(2) parser
+/// then reports).
+bool is_spatial_config_file(const std::filesystem::path& path);
+
+/// @throws ConfigError ("SOURCE: FIELD (line N): problem").
+SpatialRunConfig parse_spatial_config(const std::string& yaml_text, const std::string& source);
+SpatialRunConfig load_spatial_config(const std::filesystem::path& path);
+
+struct SpatialAnswer {
+  SpatialQuery query;
+  SE3QueryAnswer monte_carlo;
+  std::vector<SE3QueryAnswer> gaussian;  ///< one per config.gaussian_orders
+  std::optional<double> so3_angle;       ///< SO(3) P(angle < delta) (delta given, so3 on)
+  std::optional<SE3QueryAnswer> monte_carlo_angle;  ///< MC P(angle < delta)
+};
+
+struct SpatialRunResult {
+  SpatialRunConfig config;
+  SE3MonteCarloSummary summary;
+  std::vector<SE3Gaussian> gaussians;  ///< one per config.gaussian_orders
+  std::vector<SpatialAnswer> answers;
+  double angle_max = 0.0;                         ///< rad: the angle-density range [0, angle_max]
+  std::vector<double> angle_density_mc;           ///< per bin, w.r.t. d omega (histogram)
+  std::vector<double> angle_density_mc_se;        ///< binomial standard error per bin
+  std::vector<double> angle_density_so3;          ///< cell averages from the SO(3) series
+  std::vector<Eigen::Vector3d> position_samples;  ///< first samples, for the picture
+  std::vector<Eigen::Vector3d> nominal_joints;    ///< nominal joint origins, base to tool
+  double seconds = 0.0;
+};
+
+SpatialRunResult execute_spatial_run(const SpatialRunConfig& config);
+std::string format_spatial_summary(const SpatialRunResult& result);
+nlohmann::json spatial_report(const SpatialRunResult& result);
+/// NAME-report.json, NAME-angle-error-{so3,monte_carlo}.npy/.json, NAME-spatial.png.
+void write_spatial_outputs(const SpatialRunResult& result, const std::filesystem::path& directory);
+
+/// Joint-error YAML parsers shared with the SE(2) configuration (src/app/config.cpp): the seven
+/// angle families with offsets in `angle_unit`, and the length families in the length unit.
+/// @throws ConfigError naming `path`.
+AngleErrorModelPtr parse_angle_error_node(const YAML::Node& node, const std::string& path,
+                                          const std::string& source, const std::string& angle_unit,
+                                          const std::filesystem::path& directory);
+LengthErrorModelPtr parse_length_error_node(const YAML::Node& node, const std::string& path,
+                                            const std::string& source);
+
+}  // namespace kinerr
