@@ -1,6 +1,7 @@
 // Spatial `kinerr run` configurations (docs/config.md, "Spatial arms").
 #include <yaml-cpp/yaml.h>
 
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -79,6 +80,11 @@ class Node {
     std::istringstream in(text);
     in.imbue(std::locale::classic());
     double v = 0.0;
+    std::string lower;
+    for (const char ch : text)
+      lower += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    if (lower.find("nan") != std::string::npos || lower.find("inf") != std::string::npos)
+      fail("must be a finite number, got '" + text + "'");
     if (quoted || !(in >> v) || !(in >> std::ws).eof())
       fail("must be a number, got '" + text + "'");
     if (!std::isfinite(v)) fail("must be a finite number, got '" + text + "'");
