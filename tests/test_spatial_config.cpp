@@ -136,14 +136,16 @@ TEST_F(SpatialUrdf, FloatingJointRefused) {
   EXPECT_NE(m.find("not supported"), std::string::npos) << m;
 }
 
-// The large-error UR5 example (Universal Robots' DH table, 5-20 deg errors) at 2e5 samples:
-// the exact SO(3) P(angle < delta) within 4 Monte Carlo standard errors (two queries, 4 SE is
-// a family-wise rate below 1e-4), the SO(3) angle density against the histogram by chi^2 per
+// The large-error UR5 and Panda examples (published DH tables, 3-20 deg errors) at 2e5 samples:
+// the exact SO(3) P(angle < delta) within 4 Monte Carlo standard errors (two or three queries, 4
+// SE: family-wise rate below 2e-4), the SO(3) angle density against the histogram by chi^2 per
 // degree of freedom (bins with >= 25 expected counts; 90 bins: chi^2/dof < 1.6 fails with
 // probability < 1e-4 under the null), and the ball queries against a count on the kept samples.
-TEST(SpatialExample, Ur5LargeAgreesWithMonteCarlo) {
+class SpatialExample : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(SpatialExample, AgreesWithMonteCarlo) {
   SpatialRunConfig c =
-      load_spatial_config(std::string(KINERR_SOURCE_DIR) + "/examples/ur5-large.yaml");
+      load_spatial_config(std::string(KINERR_SOURCE_DIR) + "/examples/" + GetParam() + ".yaml");
   c.monte_carlo.samples = 200000;
   c.monte_carlo.seed = 2024;
   c.gaussian_orders = {SE3GaussianOrder::first};
@@ -156,7 +158,7 @@ TEST(SpatialExample, Ur5LargeAgreesWithMonteCarlo) {
     EXPECT_NEAR(*a.so3_angle, a.monte_carlo_angle->probability,
                 4 * a.monte_carlo_angle->standard_error);
   }
-  EXPECT_EQ(with_delta, 2);
+  EXPECT_GE(with_delta, 2);
   const double n = static_cast<double>(c.monte_carlo.samples), step = r.angle_max / c.angle_bins;
   double chi2 = 0;
   int dof = 0;
@@ -180,6 +182,8 @@ TEST(SpatialExample, Ur5LargeAgreesWithMonteCarlo) {
     EXPECT_NEAR(inside / m, p, 4.5 * std::sqrt(p * (1 - p) * (1 / m - 1 / n)) + 1e-12);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(LargeErrors, SpatialExample, ::testing::Values("ur5-large", "panda"));
 
 }  // namespace
 }  // namespace kinerr
