@@ -136,7 +136,7 @@ TEST_F(SpatialUrdf, FloatingJointRefused) {
   EXPECT_NE(m.find("not supported"), std::string::npos) << m;
 }
 
-// The large-error UR5 and Panda examples (published DH tables, 3-20 deg errors) at 2e5 samples:
+// The UR5 (realistic and large errors) and Panda examples (published DH tables) at 2e5 samples:
 // the exact SO(3) P(angle < delta) within 4 Monte Carlo standard errors (two or three queries, 4
 // SE: family-wise rate below 2e-4), the SO(3) angle density against the histogram by chi^2 per
 // degree of freedom (bins with >= 25 expected counts; 90 bins: chi^2/dof < 1.6 fails with
@@ -150,27 +150,30 @@ TEST_P(SpatialExample, AgreesWithMonteCarlo) {
   c.monte_carlo.seed = 2024;
   c.gaussian_orders = {SE3GaussianOrder::first};
   const SpatialRunResult r = execute_spatial_run(c);
+  const bool so3 = c.so3_band_limit.has_value();
   int with_delta = 0;
   for (const auto& a : r.answers) {
-    if (!a.query.delta) continue;
+    if (!a.query.delta || !so3) continue;
     ++with_delta;
     ASSERT_TRUE(a.so3_angle && a.monte_carlo_angle);
     EXPECT_NEAR(*a.so3_angle, a.monte_carlo_angle->probability,
                 4 * a.monte_carlo_angle->standard_error);
   }
-  EXPECT_GE(with_delta, 2);
-  const double n = static_cast<double>(c.monte_carlo.samples), step = r.angle_max / c.angle_bins;
-  double chi2 = 0;
-  int dof = 0;
-  for (std::size_t j = 0; j < c.angle_bins; ++j) {
-    const double expected = r.angle_density_so3[j] * step * n;
-    if (expected < 25) continue;
-    const double observed = r.angle_density_mc[j] * step * n;
-    chi2 += (observed - expected) * (observed - expected) / expected;
-    ++dof;
+  if (so3) {
+    EXPECT_GE(with_delta, 2);
+    const double n = static_cast<double>(c.monte_carlo.samples), step = r.angle_max / c.angle_bins;
+    double chi2 = 0;
+    int dof = 0;
+    for (std::size_t j = 0; j < c.angle_bins; ++j) {
+      const double expected = r.angle_density_so3[j] * step * n;
+      if (expected < 25) continue;
+      const double observed = r.angle_density_mc[j] * step * n;
+      chi2 += (observed - expected) * (observed - expected) / expected;
+      ++dof;
+    }
+    ASSERT_GT(dof, 30);
+    EXPECT_LT(chi2 / dof, 1.6) << "chi2/dof " << chi2 / dof;
   }
-  ASSERT_GT(dof, 30);
-  EXPECT_LT(chi2 / dof, 1.6) << "chi2/dof " << chi2 / dof;
   // Position queries: an independent count on the first 20000 samples (a subset of the same
   // stream; the difference has SE sqrt(p(1-p)(1/m - 1/n))).
   const Eigen::Vector3d x0 = r.summary.nominal.translation();
@@ -178,12 +181,14 @@ TEST_P(SpatialExample, AgreesWithMonteCarlo) {
     if (a.query.delta) continue;
     double inside = 0;
     for (const auto& p : r.position_samples) inside += (p - x0).norm() < a.query.eps;
+    const double n = static_cast<double>(c.monte_carlo.samples);
     const double m = static_cast<double>(r.position_samples.size()), p = a.monte_carlo.probability;
     EXPECT_NEAR(inside / m, p, 4.5 * std::sqrt(p * (1 - p) * (1 / m - 1 / n)) + 1e-12);
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(LargeErrors, SpatialExample, ::testing::Values("ur5-large", "panda"));
+INSTANTIATE_TEST_SUITE_P(Examples, SpatialExample,
+                         ::testing::Values("ur5", "ur5-large", "panda"));
 
 }  // namespace
 }  // namespace kinerr
