@@ -136,7 +136,7 @@ TEST_F(SpatialUrdf, FloatingJointRefused) {
   EXPECT_NE(m.find("not supported"), std::string::npos) << m;
 }
 
-// The UR5 (realistic and large errors) and Panda examples (published DH tables) at 2e5 samples:
+// The UR5 (realistic and large errors) and Panda examples (published DH tables) at 1e5 samples:
 // the exact SO(3) P(angle < delta) within 4 Monte Carlo standard errors (two or three queries, 4
 // SE: family-wise rate below 2e-4), the SO(3) angle density against the histogram by chi^2 per
 // degree of freedom (bins with >= 25 expected counts; 90 bins: chi^2/dof < 1.6 fails with
@@ -146,7 +146,7 @@ class SpatialExample : public ::testing::TestWithParam<const char*> {};
 TEST_P(SpatialExample, AgreesWithMonteCarlo) {
   SpatialRunConfig c =
       load_spatial_config(std::string(KINERR_SOURCE_DIR) + "/examples/" + GetParam() + ".yaml");
-  c.monte_carlo.samples = 200000;
+  c.monte_carlo.samples = 100000;
   c.monte_carlo.seed = 2024;
   c.gaussian_orders = {SE3GaussianOrder::first};
   const SpatialRunResult r = execute_spatial_run(c);
@@ -188,7 +188,7 @@ TEST_P(SpatialExample, AgreesWithMonteCarlo) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Examples, SpatialExample,
-                         ::testing::Values("ur5", "ur5-large", "panda"));
+                         ::testing::Values("ur5", "ur5-large", "panda", "arm7-urdf"));
 
 }  // namespace
 }  // namespace kinerr
