@@ -29,7 +29,8 @@ STAGES = {
             "synthesis", "exact", "resolution", "accuracy", "gaussian", "sampling", "queries",
             "diagnostics"],
     "se3": ["group", "chain", "urdf", "sampling", "gaussian", "queries"],
-    "app": ["csv", "provenance_json", "io", "plot", "limits", "config", "resources", "run"],
+    "app": ["csv", "provenance_json", "io", "plot", "limits", "config", "spatial", "spatial_config", "spatial_run",
+            "resources", "run"],
 }
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*"([^"]+)"', re.M)

@@ -14,7 +14,6 @@
 #include <sstream>
 
 #include "kinerr/app/csv.hpp"
-#include "kinerr/app/spatial.hpp"
 #include "kinerr/core/errors.hpp"
 #include "kinerr/circle/joint_error_families.hpp"
 #include "kinerr/se2/exact.hpp"
@@ -830,7 +829,7 @@ RunConfig load_run_config(const std::filesystem::path& path) {
   return parse_run_config(text.str(), path.string());
 }
 
-// Shared with the spatial configuration (kinerr/app/spatial.hpp).
+// Shared with the spatial configuration (src/app/spatial_config.cpp).
 AngleErrorModelPtr parse_angle_error_node(const YAML::Node& node, const std::string& path, const std::string& source,
                                           const std::string& angle_unit, const std::filesystem::path& directory) {
   Units units;

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "kinerr/app/config.hpp"
 #include "kinerr/app/spatial.hpp"
 #include "kinerr/core/errors.hpp"
 #include "kinerr/se3/urdf.hpp"

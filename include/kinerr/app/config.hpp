@@ -8,6 +8,8 @@
 #include <string>
 
 #include "kinerr/app/limits.hpp"
+#include "kinerr/circle/joint_error.hpp"
+#include "kinerr/circle/line_error.hpp"
 #include "kinerr/se2/accuracy.hpp"
 #include "kinerr/se2/chain.hpp"
 #include "kinerr/se2/queries.hpp"
@@ -108,5 +110,14 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
 RunConfig parse_run_config(const YAML::Node& root, const std::string& source);
 /// Reads and parses a file. @throws ConfigError (also if the file cannot be read).
 RunConfig load_run_config(const std::filesystem::path& path);
+
+/// Joint-error YAML parsers of this file, shared with the spatial configuration (app/spatial.hpp):
+/// the seven angle families with offsets in `angle_unit`, and the length families (length unit).
+/// @throws ConfigError naming `path`.
+AngleErrorModelPtr parse_angle_error_node(const YAML::Node& node, const std::string& path,
+                                          const std::string& source, const std::string& angle_unit,
+                                          const std::filesystem::path& directory);
+LengthErrorModelPtr parse_length_error_node(const YAML::Node& node, const std::string& path,
+                                            const std::string& source);
 
 }  // namespace kinerr

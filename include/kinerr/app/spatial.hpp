@@ -86,13 +86,4 @@ nlohmann::json spatial_report(const SpatialRunResult& result);
 /// NAME-report.json, NAME-angle-error-{so3,monte_carlo}.npy/.json, NAME-spatial.png.
 void write_spatial_outputs(const SpatialRunResult& result, const std::filesystem::path& directory);
 
-/// Joint-error YAML parsers shared with the SE(2) configuration (src/app/config.cpp): the seven
-/// angle families with offsets in `angle_unit`, and the length families in the length unit.
-/// @throws ConfigError naming `path`.
-AngleErrorModelPtr parse_angle_error_node(const YAML::Node& node, const std::string& path,
-                                          const std::string& source, const std::string& angle_unit,
-                                          const std::filesystem::path& directory);
-LengthErrorModelPtr parse_length_error_node(const YAML::Node& node, const std::string& path,
-                                            const std::string& source);
-
 }  // namespace kinerr
