@@ -832,4 +832,18 @@ RunConfig load_run_config(const std::filesystem::path& path) {
   return parse_run_config(text.str(), path.string());
 }
 
+// Shared with the spatial configuration (src/app/spatial_config.cpp).
+AngleErrorModelPtr parse_angle_error_node(const YAML::Node& node, const std::string& path, const std::string& source,
+                                          const std::string& angle_unit, const std::filesystem::path& directory) {
+  Units units;
+  units.angle = angle_unit;
+  units.angle_to_rad = angle_unit == "deg" ? std::numbers::pi / 180.0 : 1.0;
+  units.directory = directory;
+  return parse_joint_error(Field(node, path, &source), units);
+}
+
+LengthErrorModelPtr parse_length_error_node(const YAML::Node& node, const std::string& path, const std::string& source) {
+  return parse_length_error(Field(node, path, &source));
+}
+
 }  // namespace kinerr
