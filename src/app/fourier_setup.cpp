@@ -62,8 +62,8 @@ SE2SpectrumPlan FourierSetup::plan(int threads) const {
   return p;
 }
 
-nlohmann::json FourierSetup::describe() const {
-  nlohmann::json j{{"mode", to_string(mode)},
+Provenance FourierSetup::describe() const {
+  Provenance j{{"mode", to_string(mode)},
                    {"decided_by", field},
                    {"frame", tool_frame ? "tool" : "base"},
                    {"band_limit", band_limit},
@@ -131,7 +131,7 @@ FourierSetup raise_resolution(FourierSetup s, const RunConfig& config,
   // cut-off, panels x 1.25 for aliasing, each step within the resource limits.
   Resolution r = *s.resolution;
   const AssessmentOptions options = run_assessment_options(config, s, grids);
-  nlohmann::json steps = nlohmann::json::array();
+  Provenance steps = Provenance::array();
   constexpr int kMaxRaises = 12;
   for (int step = 0;; ++step) {
     s.band_limit = r.band_limit;

@@ -90,10 +90,10 @@ void report_findings(RunResult& result, const std::vector<ResolutionFinding>& fi
 
 /// The accurate path's position densities (modes p_max and tolerance) from the setup's density
 /// or options; the tolerance estimate goes into each density's parameters.
-nlohmann::json error_estimate_json(const FourierSetup& setup) {
+Provenance error_estimate_json(const FourierSetup& setup) {
   if (!setup.control) return nullptr;
   const ControlledResolution& res = *setup.control;
-  nlohmann::json estimate{
+  Provenance estimate{
       {"l1", res.error_estimate},
       {"tolerance", res.rationale["tolerance"]},
       {"reached", res.reached},
@@ -106,7 +106,7 @@ nlohmann::json error_estimate_json(const FourierSetup& setup) {
 
 /// What produced the accurate position densities: the Fourier accurate path, or error control's
 /// exact route (a 2R/3R chain whose joint densities jump, se2/error_control).
-nlohmann::json accurate_route(const FourierSetup& setup) {
+Provenance accurate_route(const FourierSetup& setup) {
   if (setup.controlled_density) return setup.controlled_density->describe();
   return {{"route", "exact"}, {"canonical", setup.controlled_exact->canonical().describe()}};
 }
@@ -115,7 +115,7 @@ void accurate_densities(const FourierSetup& setup,
                                   const std::map<std::string, GridDensity>& grids,
                                   std::map<std::string, GridDensity>& out) {
   const std::shared_ptr<const SE2AccuratePosition>& density = setup.controlled_density;
-  const nlohmann::json estimate = error_estimate_json(setup);
+  const Provenance estimate = error_estimate_json(setup);
   for (const char* name : {"cartesian", "polar"}) {
     const auto it = grids.find(name);
     if (it == grids.end()) continue;
@@ -131,8 +131,8 @@ void accurate_densities(const FourierSetup& setup,
   }
 }
 
-nlohmann::json accurate_summary(const FourierSetup& setup) {
-  nlohmann::json summary{{"accuracy", accurate_route(setup)}};
+Provenance accurate_summary(const FourierSetup& setup) {
+  Provenance summary{{"accuracy", accurate_route(setup)}};
   if (setup.control) summary["error_estimate"] = error_estimate_json(setup);
   return summary;
 }
@@ -261,7 +261,7 @@ void fourier_stage(const RunConfig& config, const FourierSetup& setup,
   const SE2SpectrumPlan plan = setup.plan(config.threads);
   const PoseModel& model = setup.model;
   const auto factors = factorize(config.chain);
-  nlohmann::json parameters{{"band_limit", plan.band_limit()},
+  Provenance parameters{{"band_limit", plan.band_limit()},
                             {"p_grid", plan.quadrature().parameters},
                             {"fourier_setup", setup.describe()},
                             {"chain", config.chain.describe()}};
@@ -302,8 +302,8 @@ void fourier_stage(const RunConfig& config, const FourierSetup& setup,
   }
   report_findings(result, assess_densities(out, expect_unit_mass, assessment), refuse);
   if (!result.findings.empty()) {
-    parameters["warnings"] = nlohmann::json::array();
-    for (const auto& f : result.findings) parameters["warnings"].push_back(f.to_json());
+    parameters["warnings"] = Provenance::array();
+    for (const auto& f : result.findings) parameters["warnings"].push_back(f.describe());
   }
   for (auto& [name, density] : out) density.parameters.update(parameters);
   result.seconds["fourier"] = seconds_since(start);
@@ -329,7 +329,7 @@ void sampler_stage(const std::string& method, const RunConfig& config,
     targets.push_back(grid);
   }
   fill(std::span<GridDensity>(targets));
-  const nlohmann::json chain_json = config.chain.describe();
+  const Provenance chain_json = config.chain.describe();
   for (std::size_t i = 0; i < names.size(); ++i) {
     targets[i].parameters["chain"] = chain_json;
     result.densities[method][names[i]] = std::move(targets[i]);

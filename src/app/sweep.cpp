@@ -15,6 +15,7 @@
 
 #include "kinerr/app/csv.hpp"
 #include "kinerr/app/io.hpp"
+#include "kinerr/app/provenance_json.hpp"
 #include "kinerr/app/plot.hpp"
 #include "kinerr/core/errors.hpp"
 #include "kinerr/core/parallel.hpp"
@@ -555,7 +556,7 @@ void write_sweep_outputs(const SweepConfig& config, const SweepTable& table,
       {"target", config.sweep.fixed_target ? "queries.target (fixed)" : "nominal tool pose"},
       {"frame", config.run.fourier_spec.frame},
       {"band_limit", config.run.fourier_spec.band_limit},
-      {"p_grid", config.run.fourier_spec.quadrature.parameters},
+      {"p_grid", provenance_to_json(config.run.fourier_spec.quadrature.parameters)},
       {"worst_pose",
        {{"pose", std::size_t(table.at(worst, 0))},
         {"by", config.sweep.picture_eps ? "p_eps_" + label(*config.sweep.picture_eps)

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include "kinerr/core/provenance.hpp"
 
 #include "kinerr/app/config.hpp"
 #include "kinerr/core/grid.hpp"
@@ -65,7 +65,7 @@ struct FourierSetup {
   /// A plan on (band_limit, quadrature) with `threads` threads.
   SE2SpectrumPlan plan(int threads) const;
   /// band_limit, p_grid, mode, field and the mode's rationale (densities' sidecars, the report).
-  nlohmann::json describe() const;
+  Provenance describe() const;
 };
 
 /// Largest distance from the model's frame origin that a consumer of the run integrates the

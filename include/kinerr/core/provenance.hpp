@@ -80,6 +80,14 @@ class Provenance {
   /// @throws std::logic_error if the kind does not fit.
   template <class T>
   T get() const;
+  /// The field `key` as T if this record has it, else `fallback` (as nlohmann::json::value).
+  template <class T>
+  T value(std::string_view key, T fallback) const {
+    return contains(key) ? (*this)[key].get<T>() : fallback;
+  }
+  std::string value(std::string_view key, const char* fallback) const {
+    return value<std::string>(key, std::string(fallback));
+  }
 
   const Array& items() const;    ///< @throws std::logic_error unless an array
   const Record& fields() const;  ///< @throws std::logic_error unless a record
