@@ -29,8 +29,9 @@ STAGES = {
             "synthesis", "exact", "resolution", "accuracy", "gaussian", "sampling", "queries",
             "diagnostics"],
     "se3": ["group", "chain", "urdf", "sampling", "gaussian", "queries"],
-    "app": ["csv", "provenance_json", "io", "plot", "limits", "config", "spatial", "spatial_config", "spatial_run",
-            "resources", "run"],
+    "app": ["csv", "sha256", "provenance_json", "io", "output_set", "plot", "limits", "config",
+            "spatial", "spatial_config", "spatial_run", "resources", "fourier_setup",
+            "cross_check", "run", "sweep"],
 }
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*"([^"]+)"', re.M)

@@ -345,12 +345,15 @@ Limits = _spec("Limits", "limits: memory (1e9 bytes; default half the memory) an
                [Key("max_memory_gb", N()), Key("max_seconds", N(), 3600.0)])
 _plane = [Key("x", Interval(), required=True), Key("y", Interval(), required=True),
           Key("count", I()), Key("x_count", I()), Key("y_count", I())]
-Cartesian = _spec("Cartesian", "grids.cartesian: x, y intervals; count or x_count/y_count.", _plane)
+# What the Fourier density file holds: point values at cell centres or cell averages.
+_values = Key("values", Choice("point", "cell_average"))
+Cartesian = _spec("Cartesian", "grids.cartesian: x, y intervals; count or x_count/y_count.",
+                  _plane + [_values])
 Polar = _spec("Polar", "grids.polar: r_j = (j + 1/2) r_max / r_count.", [
     Key("r_max", N(), required=True), Key("r_count", I(), required=True),
-    Key("phi_count", I(), required=True)])
+    Key("phi_count", I(), required=True), _values])
 Orientation = _spec("Orientation", "grids.orientation: count cells over [-pi, pi) or range.",
-                    [Key("count", I(), required=True), Key("range", Interval())])
+                    [Key("count", I(), required=True), Key("range", Interval()), _values])
 Full = _spec("Full", "grids.full: the Cartesian keys plus theta_count.",
              _plane + [Key("theta_count", I(), required=True)])
 Grids = _spec("Grids", "grids: at least one.", [
