@@ -176,7 +176,7 @@ struct CaseResult {
   std::vector<Check> checks;
   std::vector<std::string> outputs;  ///< grids and "queries" checked
   double seconds = 0.0;              ///< whole case: parse, run (every method), checks
-  nlohmann::json estimate;           ///< tolerance modes: the run's error estimate
+  Provenance estimate;               ///< tolerance modes: the run's error estimate
 };
 
 inline std::string yaml_number(double v) {

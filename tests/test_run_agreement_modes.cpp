@@ -98,8 +98,8 @@ outputs: {npy: false, png: false, report: false}
   const auto& setup = r.densities.at("fourier").at("cartesian").parameters.at("fourier_setup");
   const auto& raised = setup.at("resolution").at("raised");
   ASSERT_GE(raised.size(), 2u) << raised.dump();
-  EXPECT_GT(setup.at("band_limit").get<int>(), raised.front().at("band_limit").get<int>());
-  EXPECT_EQ(raised.back().at("open_findings").get<int>(), 0);
+  EXPECT_GT(setup.at("band_limit").get<int>(), raised.items().front().at("band_limit").get<int>());
+  EXPECT_EQ(raised.items().back().at("open_findings").get<int>(), 0);
   for (const auto& f : r.findings) EXPECT_EQ(f.severity, FindingSeverity::note) << f.to_string();
   ASSERT_TRUE(r.cross_check);
   EXPECT_TRUE(r.cross_check->agrees()) << r.cross_check->to_json().dump();

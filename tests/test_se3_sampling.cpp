@@ -102,8 +102,8 @@ TEST(SE3Sampling, OneJointMeanIsTheFirstFourierCoefficient) {
     const std::complex<double> expected = r * std::polar(1.0, q) * model->fourier_coefficient(1);
     const double se_x = std::sqrt(s.position_covariance(0, 0) / n);
     const double se_y = std::sqrt(s.position_covariance(1, 1) / n);
-    EXPECT_NEAR(s.position_mean.x(), expected.real(), kZ * se_x) << model->describe();
-    EXPECT_NEAR(s.position_mean.y(), expected.imag(), kZ * se_y) << model->describe();
+    EXPECT_NEAR(s.position_mean.x(), expected.real(), kZ * se_x) << model->describe().dump();
+    EXPECT_NEAR(s.position_mean.y(), expected.imag(), kZ * se_y) << model->describe().dump();
     EXPECT_NEAR(s.position_mean.z(), 0.0, 1e-15);
   }
 }

@@ -27,6 +27,7 @@
 
 #include "kinerr/core/grid.hpp"
 #include "kinerr/app/io.hpp"
+#include "kinerr/app/provenance_json.hpp"
 #include "kinerr/se2/accuracy.hpp"
 #include "kinerr/se2/exact.hpp"
 #include "kinerr/se2/sampling.hpp"
@@ -169,7 +170,7 @@ nlohmann::json run(const std::string& command, const Args& a) {
       out["band_limit"] = options.band_limit;
       out["nodes"] = density->node_count();
       out["table_points"] = density->table_points();
-      out["description"] = density->describe();
+      out["description"] = provenance_to_json(density->describe());
     } else {
       throw std::invalid_argument("method must be paper, gl or accurate");
     }
@@ -215,7 +216,7 @@ nlohmann::json run(const std::string& command, const Args& a) {
     auto reference = [&](double x, double y) { return exact.position(x, y); };
     out["l1_plane"] = density.l1_distance_to(reference, 12, 0);
     out["l1_inner"] = density.l1_distance_to(reference, 12, 0, 2.8);
-    out["options"] = options.describe();
+    out["options"] = provenance_to_json(options.describe());
   } else {
     throw std::invalid_argument("unknown command " + command);
   }
