@@ -16,6 +16,7 @@
 
 #include <unistd.h>
 
+#include "planar_examples.hpp"
 #include "../fuzz/loaders.hpp"
 
 namespace {
@@ -139,10 +140,10 @@ TEST(FuzzRegressions, EverySeedOfTheCommittedCorporaIsAcceptedOrRefusedAsDocumen
 TEST(FuzzRegressions, TheShippedExamplesAreAcceptedAsFuzzSeeds) {
   // The config corpus holds the examples with their comments stripped and frames.csv for their
   // data file: each must still parse, or the fuzzer would start from refusals only.
-  for (const auto& entry : fs::directory_iterator(fs::path(KINERR_SOURCE_DIR) / "examples")) {
-    if (entry.path().extension() != ".yaml") continue;
+  for (const fs::path& example :
+       kinerr::testing::planar_examples(fs::path(KINERR_SOURCE_DIR) / "examples")) {
     const fs::path seed =
-        fs::path(KINERR_SOURCE_DIR) / "fuzz" / "corpus" / "config" / entry.path().filename();
+        fs::path(KINERR_SOURCE_DIR) / "fuzz" / "corpus" / "config" / example.filename();
     ASSERT_TRUE(fs::exists(seed)) << seed;
     const Outcome got = run_target("config", seed);
     EXPECT_EQ(got.kind, "accepted") << seed << ": " << got.message;

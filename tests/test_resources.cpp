@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "planar_examples.hpp"
 #include "kinerr/app/config.hpp"
 #include "kinerr/core/errors.hpp"
 #include "kinerr/core/progress.hpp"
@@ -436,10 +437,9 @@ TEST(ResourceEstimate, ExamplesAndThePaperAreAccepted) {
   // What kinerr ships must run under the default limits; print the estimates for the docs.
   std::vector<std::pair<std::string, RunConfig>> configs{{"paper 0.1", paper_run_config(0.1)},
                                                          {"paper 0.3", paper_run_config(0.3)}};
-  for (const auto& entry :
-       std::filesystem::directory_iterator(std::filesystem::path(KINERR_SOURCE_DIR) / "examples"))
-    if (entry.path().extension() == ".yaml")
-      configs.emplace_back(entry.path().filename().string(), load_run_config(entry.path()));
+  for (const auto& example :
+       kinerr::testing::planar_examples(std::filesystem::path(KINERR_SOURCE_DIR) / "examples"))
+    configs.emplace_back(example.filename().string(), load_run_config(example));
   ASSERT_GT(configs.size(), 2u);
   for (const auto& [name, config] : configs) {
     const RunEstimate estimate = estimate_run(config);

@@ -135,8 +135,8 @@ TEST(MonteCarlo, OneLinkOrientationAndPositionMatchTheJointDensity) {
   expect_counts_match(phi_observed, phi_expected, kSamples, kChiSquare47, "phi");
   EXPECT_EQ(polar.method, "monte_carlo");
   EXPECT_EQ(polar.sampling, "cell averages (histogram)");
-  EXPECT_EQ(polar.parameters.at("samples"), kSamples);
-  EXPECT_EQ(polar.parameters.at("seed"), 2024);
+  EXPECT_EQ(polar.parameters.at("samples").get<std::uint64_t>(), kSamples);
+  EXPECT_EQ(polar.parameters.at("seed").get<std::uint64_t>(), 2024);
 }
 
 /// P(|p| < rho) for two links L1, L2 with relative joint angle theta2 = a2 + e2:
@@ -299,8 +299,8 @@ TEST(BruteForce, EqualsADirectEnumeration) {
                                                   kRoundingTolerance, 1e-300))
           << "grid " << k << " cell " << i;
   EXPECT_EQ(grids[0].method, "brute_force");
-  EXPECT_EQ(grids[0].parameters.at("poses"), kValues * kValues);
-  EXPECT_EQ(grids[0].parameters.at("random_factors"), 2);
+  EXPECT_EQ(grids[0].parameters.at("poses").get<std::uint64_t>(), kValues * kValues);
+  EXPECT_EQ(grids[0].parameters.at("random_factors").get<std::uint64_t>(), 2);
 }
 
 TEST(BruteForce, WeightsSumToOneAndOneValueGivesTheNominalPose) {
@@ -335,7 +335,7 @@ TEST(BruteForce, WeightsSumToOneAndOneValueGivesTheNominalPose) {
         i == static_cast<std::size_t>(ix * 32 + iy) ? 1.0 / d.cell_measure(i) : 0.0;
     ASSERT_TRUE(kinerr::testing::RelativelyNear(d.values[i], expected, 1e-14)) << "cell " << i;
   }
-  EXPECT_EQ(d.parameters.at("poses"), 1);
+  EXPECT_EQ(d.parameters.at("poses").get<std::uint64_t>(), 1);
 }
 
 // The paper's arm (sigma^2 = 0.1): brute force with K values per joint against 4e6 Monte Carlo

@@ -42,6 +42,8 @@ def mapping_keys(span, path):
 def doc_keys(source_dir):
     """(mapping path, key) for every key docs/config.md documents."""
     text = (source_dir / "docs" / "config.md").read_text()
+    # The planar run schema; the sweep and spatial-arm sections have no Python spelling yet.
+    text = text.split("\n## `sweep`")[0].split("\n## Spatial arms")[0]
     keys = set()
     tables = re.split(r"\n(?=[^|\n][^\n]*\n\n?\|)", text)
     for line in text.splitlines():

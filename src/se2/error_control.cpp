@@ -158,6 +158,9 @@ ControlledPosition controlled_position(const SE2Chain& chain, double tolerance, 
     }
     if (result.exact) {
       res.method = "exact";
+      // The plan-based consumers (orientation, queries) still need a resolution: the band the
+      // tails allow, capped (kToleranceMaxBand), at the default p_max.
+      res.options.band_limit = std::max(band, res.options.band_limit);
       res.error_estimate = kExactEstimate;
       res.reached = res.error_estimate <= tolerance;
       if (!res.reached)

@@ -576,12 +576,25 @@ std::vector<std::pair<double, double>> nominal_arm(const SE2Chain& chain) {
 namespace {
 
 /// Sums of one block of draws.
+/// The moment sums of one batch of draws: the moments' standard errors come from the spread of
+/// the batch values.
+struct MomentSums {
+  std::uint64_t draws = 0;
+  double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0, s_one_minus_cos = 0, s_sin = 0;
+};
+
+/// Draws per batch of the moments' standard errors: 16 batches per block, so that a run of one
+/// or two blocks still has enough batches for their spread to estimate the error (with batches
+/// of whole blocks, 10^5 draws gave two batches and standard errors ~100x too small).
+inline constexpr std::uint64_t kMomentBatchSize = kMonteCarloBlockSize / 16;
+
 struct BlockSums {
   std::uint64_t draws = 0;
   std::vector<std::uint64_t> disc, joint, radii;
   std::uint64_t in_disc = 0;
   double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;  // z = x - x0 (world), within R
   double s_one_minus_cos = 0, s_sin = 0;
+  std::vector<MomentSums> batches;
 };
 
 }  // namespace
@@ -632,6 +645,7 @@ QueryMonteCarlo monte_carlo_queries(std::span<const SE2FactorPtr> factors, const
       Rng rng = Rng::stream(options.seed, b);
       const std::uint64_t draws = std::min(block, options.samples - b * block);
       s.draws = draws;
+      s.batches.resize((draws + kMomentBatchSize - 1) / kMomentBatchSize);
       for (std::uint64_t i = 0; i < draws; ++i) {
         // The running product as position, rotation (cos, sin) and angle: one sincos per
         // random rotation, none for the fixed factors (precomputed).
@@ -674,6 +688,15 @@ QueryMonteCarlo monte_carlo_queries(std::span<const SE2FactorPtr> factors, const
         const double half = std::sin(0.5 * dt);
         s.s_one_minus_cos += 2.0 * half * half;
         s.s_sin += std::sin(dt);
+        MomentSums& m = s.batches[i / kMomentBatchSize];
+        ++m.draws;
+        m.sx += zx;
+        m.sy += zy;
+        m.sxx += zx * zx;
+        m.sxy += zx * zy;
+        m.syy += zy * zy;
+        m.s_one_minus_cos += 2.0 * half * half;
+        m.s_sin += std::sin(dt);
         if (n) {
           const Eigen::Vector2d u = local - answers.hdr_origin;
           const double fi = (u.x() - hdr_lo) / hdr_step, fj = (u.y() - hdr_lo) / hdr_step;
@@ -731,9 +754,11 @@ QueryMonteCarlo monte_carlo_queries(std::span<const SE2FactorPtr> factors, const
                            sxy, syy, total, somc, ssin);
   std::vector<Stat> per_block;
   for (const auto& s : sums)
-    if (s.in_disc > 1)
-      per_block.push_back(stat_of(static_cast<double>(s.in_disc), s.sx, s.sy, s.sxx, s.sxy, s.syy,
-                                  static_cast<double>(s.draws), s.s_one_minus_cos, s.s_sin));
+    for (const MomentSums& m : s.batches)
+      if (m.draws > 1)
+        per_block.push_back(stat_of(static_cast<double>(m.draws), m.sx, m.sy, m.sxx, m.sxy,
+                                    m.syy, static_cast<double>(m.draws), m.s_one_minus_cos,
+                                    m.s_sin));
   auto batch_error = [&](double Stat::*member) {
     const double b = static_cast<double>(per_block.size());
     if (b < 2) return 0.0;

@@ -85,9 +85,9 @@ if mount -t tmpfs -o size=256k tmpfs "$work/small" 2> "$work/mount.log"; then
   else
     code=$?
     [ "$code" = 1 ] || fail "full disk: exit code $code, expected 1"
-    # One error line (the run's resolution warnings may precede it), naming the cause.
-    [ "$(grep -c '^kinerr: error: ' "$work/full.err")" = 1 ] &&
-      grep -q '^kinerr: error: .*No space left on device$' "$work/full.err" ||
+    # One write error line naming the cause (the run's own findings about its resolution and
+    # its cross-check against Monte Carlo may precede it).
+    [ "$(grep -c '^kinerr: error: .*No space left on device$' "$work/full.err")" = 1 ] ||
       fail "full disk: not one error line naming the cause: $(cat "$work/full.err")"
     [ ! -e "$work/small/out/killed-manifest.json" ] || fail "full disk: a manifest was published"
     [ -z "$(find "$work/small" -name '.*.tmp.*')" ] || fail "full disk: temporaries are left"

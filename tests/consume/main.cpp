@@ -6,6 +6,7 @@
 
 #include <kinerr/core/grid.hpp>
 #include <kinerr/se2/chain.hpp>
+#include <kinerr/se2/factorize.hpp>
 #include <kinerr/se2/spectrum.hpp>
 #include <kinerr/se2/synthesis.hpp>
 
