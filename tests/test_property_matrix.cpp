@@ -84,10 +84,9 @@ TEST(PropertyMatrix, PositionDensitiesAgreeWithMonteCarloInEveryMode) {
   check_matrix(kSlice, kSliceModes, {"cartesian", "polar"}, false);
 }
 
-// The orientation density and every query in every mode. Until the one-resolved-setup change
-// (issue 12, item 1) lands, tolerance mode answers them at the default resolution (M = 10) and
-// this test fails there, as it should; it also fails on the moment queries in every mode (see
-// docs/accuracy.md, "Property matrix": their standard error looks ~100x too small).
+// The orientation density and every query in every mode. It failed in tolerance mode before the
+// one resolved Fourier setup (issue 12, item 1) and on the moment queries before their Monte
+// Carlo standard errors came from enough batches (docs/accuracy.md, "Property matrix").
 TEST(PropertyMatrix, OrientationAndQueriesAgreeWithMonteCarloInEveryMode) {
   check_matrix(kQuerySlice, kSliceModes, {"orientation", "query"}, true);
 }
