@@ -75,7 +75,7 @@ double consumer_distance(const RunConfig& config, const PoseModel& model);
 
 /// The run's Fourier setup from its configuration: explicit keys, fourier.resolution's first
 /// choice (choose_resolution()), fourier.p_max. Cheap (probes only). For fourier.tolerance the
-/// band limit, window and p_max are placeholders until apply_error_control() runs.
+/// band limit, window and p_max are provisional until apply_error_control() decides them.
 /// @throws InvalidInput as the choices do; ResourceLimit as choose_resolution() does.
 FourierSetup resolve_fourier(const RunConfig& config);
 
