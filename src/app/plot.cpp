@@ -1,5 +1,7 @@
 #include "kinerr/app/plot.hpp"
 
+#include "app/png_writer.hpp"
+
 #include <cairo.h>
 
 #include <algorithm>
@@ -384,24 +386,6 @@ class Sampler {
 
 // ---------------------------------------------------------------------------------------------
 // Writing.
-
-cairo_status_t append_png_bytes(void* closure, const unsigned char* data, unsigned int length) {
-  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
-  return CAIRO_STATUS_SUCCESS;
-}
-
-// Encoded in memory, then written by io's one atomic writer (O_EXCL temporary, fsync, rename):
-// readers never see a half-written PNG, and a full disk leaves no temporary behind.
-void write_png_atomically(cairo_surface_t* surface, const std::filesystem::path& path) {
-  if (path.empty() || !path.has_filename())
-    throw OutputError("cannot write PNG '" + path.string() + "': not a file name");
-  std::string bytes;
-  const cairo_status_t status = cairo_surface_write_to_png_stream(surface, append_png_bytes, &bytes);
-  if (status != CAIRO_STATUS_SUCCESS)
-    throw OutputError("cannot write PNG '" + path.string() +
-                      "': " + cairo_status_to_string(status));
-  write_file_atomically(path, bytes);
-}
 
 void check_drawing(cairo_t* cr, const std::filesystem::path& path) {
   if (cairo_status(cr) != CAIRO_STATUS_SUCCESS)
@@ -816,6 +800,28 @@ void set_curve_dash(cairo_t* cr, std::size_t index) {
 }
 
 }  // namespace
+
+namespace {
+
+cairo_status_t append_png_bytes(void* closure, const unsigned char* data, unsigned int length) {
+  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+  return CAIRO_STATUS_SUCCESS;
+}
+
+}  // namespace
+
+// Encoded in memory, then written by io's one atomic writer (O_EXCL temporary, fsync, rename):
+// readers never see a half-written PNG, and a full disk leaves no temporary behind.
+void write_png_atomically(cairo_surface_t* surface, const std::filesystem::path& path) {
+  if (path.empty() || !path.has_filename())
+    throw OutputError("cannot write PNG '" + path.string() + "': not a file name");
+  std::string bytes;
+  const cairo_status_t status = cairo_surface_write_to_png_stream(surface, append_png_bytes, &bytes);
+  if (status != CAIRO_STATUS_SUCCESS)
+    throw OutputError("cannot write PNG '" + path.string() +
+                      "': " + cairo_status_to_string(status));
+  write_file_atomically(path, bytes);
+}
 
 // -----------------------------------------------------------------------------------------------
 

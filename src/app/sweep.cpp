@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <memory>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
@@ -16,6 +17,7 @@
 #include "kinerr/app/csv.hpp"
 #include "kinerr/app/io.hpp"
 #include "kinerr/app/provenance_json.hpp"
+#include "app/png_writer.hpp"
 #include "kinerr/app/plot.hpp"
 #include "kinerr/core/errors.hpp"
 #include "kinerr/core/parallel.hpp"
@@ -521,16 +523,9 @@ void write_picture(const std::filesystem::path& path, const SweepConfig& config,
   cairo_move_to(cr, 10, 22);
   cairo_show_text(cr, title);
   cairo_destroy(cr);
-  const std::filesystem::path temporary = path.string() + ".tmp";
-  const cairo_status_t status = cairo_surface_write_to_png(surface, temporary.c_str());
-  cairo_surface_destroy(surface);
-  std::error_code ec;
-  if (status != CAIRO_STATUS_SUCCESS) {
-    std::filesystem::remove(temporary, ec);
-    throw OutputError("cannot write '" + path.string() + "'");
-  }
-  std::filesystem::rename(temporary, path, ec);
-  if (ec) throw OutputError("cannot write '" + path.string() + "': " + ec.message());
+  const std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> owned(
+      surface, cairo_surface_destroy);
+  write_png_atomically(surface, path);
 }
 
 }  // namespace
