@@ -821,7 +821,7 @@ RunConfig parse_run_config(const YAML::Node& root, const std::string& source) {
   return config;
 }
 
-RunConfig load_run_config(const std::filesystem::path& path) {
+std::string read_config_file(const std::filesystem::path& path) {
   if (path.empty()) throw ConfigError("config", "", "the path is empty");
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw ConfigError(path.string(), "", "is a directory, not a file");
@@ -829,7 +829,12 @@ RunConfig load_run_config(const std::filesystem::path& path) {
   if (!in) throw ConfigError(path.string(), "", "cannot read the file");
   std::ostringstream text;
   text << in.rdbuf();
-  return parse_run_config(text.str(), path.string());
+  if (in.bad()) throw ConfigError(path.string(), "", "cannot read the file");
+  return text.str();
+}
+
+RunConfig load_run_config(const std::filesystem::path& path) {
+  return parse_run_config(read_config_file(path), path.string());
 }
 
 // Shared with the spatial configuration (src/app/spatial_config.cpp).

@@ -325,7 +325,8 @@ bool is_spatial_config(const YAML::Node& root) {
 
 bool is_spatial_config_file(const std::filesystem::path& path) {
   try {
-    return is_spatial_config(YAML::LoadFile(path.string()));
+    // Read by our loader, not YAML::LoadFile: yaml-cpp leaks its stream buffer on a directory.
+    return is_spatial_config(YAML::Load(read_config_file(path)));
   } catch (const std::exception&) {
     return false;
   }
@@ -450,11 +451,7 @@ SpatialRunConfig parse_spatial_config(const std::string& yaml_text, const std::s
 }
 
 SpatialRunConfig load_spatial_config(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path.string(), "", "cannot read the file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_spatial_config(text.str(), path.string());
+  return parse_spatial_config(read_config_file(path), path.string());
 }
 
 }  // namespace kinerr

@@ -236,16 +236,8 @@ SweepConfig parse_sweep_config(const std::string& yaml_text, const std::string& 
 }
 
 SweepConfig load_sweep_config(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (path.empty()) throw ConfigError("config", "", "the path is empty");
-  if (std::filesystem::is_directory(path, ec))
-    throw ConfigError(path.string(), "", "is a directory, not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path.string(), "", "cannot read the file");
-  std::ostringstream text;
-  text << in.rdbuf();
   return parse_with_directory(
-      text.str(), path.string(),
+      read_config_file(path), path.string(),
       path.has_parent_path() ? path.parent_path() : std::filesystem::path("."));
 }
 

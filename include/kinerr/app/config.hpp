@@ -112,6 +112,10 @@ RunConfig parse_run_config(const std::string& yaml_text, const std::string& sour
 /// The same for a tree built in code (the Python configuration objects build one): the same rules
 /// and messages; nodes without a position in a file give messages without "(line N)".
 RunConfig parse_run_config(const YAML::Node& root, const std::string& source);
+/// The text of a configuration file, for every loader (planar, spatial, sweep): one place that
+/// refuses an empty path, a directory and an unreadable file before any YAML parser sees them.
+/// @throws ConfigError naming the path.
+std::string read_config_file(const std::filesystem::path& path);
 /// Reads and parses a file. @throws ConfigError (also if the file cannot be read).
 RunConfig load_run_config(const std::filesystem::path& path);
 
