@@ -70,7 +70,7 @@ int run_paper(const std::filesystem::path& out_dir) {
            "Cartesian grid [-3.2, 3.2]^2, 160 x 160 cells; Fourier = point values at cell centres, "
            "brute force (60^3 quantile poses) and Monte Carlo (1e7) = cell averages; exact = the "
            "change-of-variables reference (se2/exact.hpp), compared as point values with Fourier and as "
-           "cell averages (3 x 3 sub-cell midpoints) with brute force and Monte Carlo\n\n";
+           "cell averages (2 x 2 Gauss-Legendre per cell, 8 x 8 sub-cells where a singular circle crosses it) with brute force and Monte Carlo\n\n";
   table << "sigma2  method        time [ms]   mass     most neg.   L1 vs brute  TV vs brute  L1 vs MC  L1 vs exact\n";
   nlohmann::json report;
   // The whole job is one output set, "paper": its manifest, written last, lists every file.
@@ -92,29 +92,14 @@ int run_paper(const std::filesystem::path& out_dir) {
     const auto& fourier = result.densities.at("fourier").at("cartesian");
     const auto& brute = result.densities.at("brute_force").at("cartesian");
     const auto& mc = result.densities.at("monte_carlo").at("cartesian");
-    // The exact reference: point values on the grid, and cell averages from 3 x 3 sub-cells.
+    // The exact reference: point values on the grid, and cell averages (2 x 2 Gauss-Legendre per
+    // cell, exact for cubics) for the comparisons with the histogram methods; both are timed.
     const auto exact_start = std::chrono::steady_clock::now();
     const kinerr::SE2ExactDensity exact_density(config.chain);
     const kinerr::GridDensity exact = exact_density.on_grid(fourier);
+    const kinerr::GridDensity exact_cells = exact_density.cell_averages(fourier, 2);
     const double exact_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - exact_start).count();
-    kinerr::GridDensity fine = exact;
-    for (auto& axis : fine.axes) {
-      axis.start -= axis.step / 3.0;
-      axis.step /= 3.0;
-      axis.count *= 3;
-    }
-    fine = exact_density.on_grid(fine);
-    kinerr::GridDensity exact_cells = exact;
-    exact_cells.sampling = "cell averages (3 x 3 sub-cell midpoints)";
-    const std::size_t ny = exact.axes[1].count;
-    for (std::size_t i = 0; i < exact.axes[0].count; ++i)
-      for (std::size_t j = 0; j < ny; ++j) {
-        double sum = 0.0;
-        for (std::size_t a = 0; a < 3; ++a)
-          for (std::size_t b = 0; b < 3; ++b) sum += fine.values[(3 * i + a) * (3 * ny) + 3 * j + b];
-        exact_cells.values[i * ny + j] = sum / 9.0;
-      }
     kinerr::DensityFigure figure;
     std::ostringstream title;
     title << "Marginal error density p(x, y), σ² = " << c.sigma2 << " (paper Fig. "

@@ -46,9 +46,10 @@ add_library(kinerr
   se3/queries.cpp
 )
 add_library(kinerr::kinerr ALIAS kinerr)
-# The Bessel kernels take square roots of positive values only: without errno, sqrt stays one
-# instruction.
-set_source_files_properties(core/bessel.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# Nothing in these files reads errno: without it sqrt stays one instruction and exp, atan2 skip
+# libm's errno wrappers (the exact reference's quadrature spends a third of its time in them).
+# The values are the same: the same correctly rounded sqrt and the same libm kernels.
+set_source_files_properties(core/bessel.cpp se2/exact.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 if(KINERR_ENABLE_OPENMP)
   find_package(OpenMP REQUIRED)
   target_link_libraries(kinerr PRIVATE OpenMP::OpenMP_CXX)

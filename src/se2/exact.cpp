@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "kinerr/core/errors.hpp"
+#include "kinerr/core/quadrature.hpp"
 
 namespace kinerr {
 
@@ -77,6 +78,8 @@ double circular_width(const AngleErrorModel& model) {
 /// few 2 pi images that matter (the same function as WrappedNormal::pdf to rounding), other
 /// models through AngleErrorModel::pdf.
 class SE2ExactDensity::JointPdf {
+  static constexpr double kImageCut = 40.0;
+
  public:
   explicit JointPdf(AngleErrorModelPtr model) : model_(std::move(model)) {
     if (const auto* wn = dynamic_cast<const WrappedNormal*>(model_.get());
@@ -91,6 +94,11 @@ class SE2ExactDensity::JointPdf {
   double operator()(double e) const {
     if (images_ == 0) return model_->pdf(e);
     const double w = e - 2 * pi * std::nearbyint(e / (2 * pi));
+    // The nearest image's exponent exceeds the k = 0 term's by 4 pi a (pi - |w|) (a: the inverse
+    // variance / 2); past kImageCut every image adds less than e^-kImageCut ~ 4e-18 of the k = 0
+    // term, below half an ulp, so the sum is the k = 0 term alone (the hot case for narrow joints).
+    if (4.0 * pi * inverse_variance_ * (pi - std::abs(w)) > kImageCut)
+      return normalisation_ * std::exp(-inverse_variance_ * w * w);
     double sum = 0.0;
     for (int k = -images_; k <= images_; ++k) {
       const double z = w + 2 * pi * k;
@@ -480,6 +488,115 @@ double SE2ExactDensity::orientation(double theta) const {
   for (std::size_t n = 1; n < orientation_coefficients_.size(); ++n)
     sum += (orientation_coefficients_[n] * std::polar(1.0, -static_cast<double>(n) * theta)).real();
   return sum / pi;
+}
+
+std::vector<double> SE2ExactDensity::singular_radii() const {
+  const auto& j = canonical_.joints;
+  const double l1 = j[0].length, l2 = j[1].length;
+  if (position_joints_ == 2) return {std::abs(l1 - l2), l1 + l2};
+  const double l3 = j[2].length, a = std::abs(l1 - l2);
+  const auto [inner, outer] = support_radii();
+  return {outer, inner, std::abs(l1 + l2 - l3), l3 + a, std::abs(l3 - a)};
+}
+
+std::pair<double, double> SE2ExactDensity::support_radii() const {
+  const auto& j = canonical_.joints;
+  double sum = 0.0, longest = 0.0;
+  for (std::size_t k = 0; k < position_joints_; ++k) {
+    sum += j[k].length;
+    longest = std::max(longest, j[k].length);
+  }
+  return {std::max(0.0, 2.0 * longest - sum), sum};
+}
+
+GridDensity SE2ExactDensity::cell_averages(const GridDensity& grid, int points_per_axis) const {
+  if (grid.kind != GridKind::cartesian_xy || grid.axes.size() != 2)
+    throw InvalidInput("grid", "exact cell averages need a cartesian_xy grid with axes (x, y)");
+  if (points_per_axis < 1 || points_per_axis > 16)
+    throw InvalidInput("points_per_axis", "must be in [1, 16]");
+  std::vector<double> nodes, weights, fine_nodes, fine_weights;
+  gauss_legendre_rule(points_per_axis, nodes, weights);
+  gauss_legendre_rule(kSingularCellNodes, fine_nodes, fine_weights);
+  GridDensity out = grid;
+  out.allocate();
+  for (const auto& axis : out.axes) axis.validate();
+  const Axis &ax = out.axes[0], &ay = out.axes[1];
+  const auto p = static_cast<std::size_t>(points_per_axis);
+  const Eigen::Vector2d centre = canonical_.base.translation();
+  const std::vector<double> radii = singular_radii();
+  const auto [inner, outer] = support_radii();
+  // A cell crosses a circle |x - centre| = R when R lies between its nearest and farthest point.
+  auto crosses_a_singular_circle = [&](double xc, double yc) {
+    const double hx = 0.5 * ax.step, hy = 0.5 * ay.step;
+    const double dx = std::abs(xc - centre.x()), dy = std::abs(yc - centre.y());
+    const double near = std::hypot(std::max(dx - hx, 0.0), std::max(dy - hy, 0.0));
+    const double far = std::hypot(dx + hx, dy + hy);
+    return std::any_of(radii.begin(), radii.end(), [&](double r) { return near <= r && r <= far; });
+  };
+  // The cell's integral as an iterated Gauss-Legendre rule whose inner ranges are clipped to the
+  // support annulus inner <= |x - centre| <= outer, so the jumps at its edges fall on the ranges'
+  // ends instead of inside a rule. The inner variable is the one across which the circles run
+  // (x in cells east or west of the centre, where they are nearly parallel to y): clipped along
+  // the other axis, the outer integrand would end in a square root where a circle's tangent is
+  // parallel to the inner axis.
+  auto clipped_cell_integral = [&](double xc, double yc) {
+    const bool inner_is_y = std::abs(yc - centre.y()) > std::abs(xc - centre.x());
+    const double u_centre = inner_is_y ? centre.x() : centre.y();
+    const double v_centre = inner_is_y ? centre.y() : centre.x();
+    const double u_step = inner_is_y ? ax.step : ay.step, v_step = inner_is_y ? ay.step : ax.step;
+    const double u0 = (inner_is_y ? xc : yc) - 0.5 * u_step;
+    const double v0 = (inner_is_y ? yc : xc) - 0.5 * v_step, v1 = v0 + v_step;
+    auto density = [&](double u, double v) { return inner_is_y ? position(u, v) : position(v, u); };
+    auto inner_integral = [&](double u, double lo, double hi) {
+      if (!(hi > lo)) return 0.0;
+      double sum = 0.0;
+      for (std::size_t b = 0; b < fine_nodes.size(); ++b)
+        sum += fine_weights[b] * density(u, 0.5 * (lo + hi) + 0.5 * (hi - lo) * fine_nodes[b]);
+      return 0.5 * (hi - lo) * sum;
+    };
+    double sum = 0.0;
+    for (std::size_t a = 0; a < fine_nodes.size(); ++a) {
+      const double u = u0 + 0.5 * u_step * (1.0 + fine_nodes[a]);
+      const double du = u - u_centre;
+      if (std::abs(du) >= outer) continue;
+      const double half_outer = std::sqrt((outer - du) * (outer + du));
+      const double lo = std::max(v0, v_centre - half_outer), hi = std::min(v1, v_centre + half_outer);
+      double integral = inner_integral(u, lo, hi);
+      if (std::abs(du) < inner) {  // the annulus' hole: |v - v_centre| < half_inner
+        const double half_inner = std::sqrt((inner - du) * (inner + du));
+        integral -= inner_integral(u, std::max(lo, v_centre - half_inner),
+                                   std::min(hi, v_centre + half_inner));
+      }
+      sum += 0.5 * u_step * fine_weights[a] * integral;
+    }
+    return sum;
+  };
+  parallel_indices(out.size(), resolve_thread_count(options_.threads), [&](std::size_t i) {
+    const double xc = ax.value(i / ay.count), yc = ay.value(i % ay.count);
+    double mean = 0.0;
+    if (crosses_a_singular_circle(xc, yc)) {
+      mean = clipped_cell_integral(xc, yc) / (ax.step * ay.step);
+    } else {
+      // Smooth inside the cell: the weights sum to 2 per axis, so the mean is the sum / 4.
+      for (std::size_t a = 0; a < p; ++a)
+        for (std::size_t b = 0; b < p; ++b)
+          mean += weights[a] * weights[b] *
+                  position(xc + 0.5 * ax.step * nodes[a], yc + 0.5 * ay.step * nodes[b]);
+      mean *= 0.25;
+    }
+    out.values[i] = mean;
+  });
+  out.method = "exact";
+  out.sampling = "cell averages (" + std::to_string(points_per_axis) + " x " +
+                 std::to_string(points_per_axis) + " Gauss-Legendre; " +
+                 std::to_string(kSingularCellNodes) + " x " + std::to_string(kSingularCellNodes) +
+                 " clipped to the support on singular circles)";
+  out.parameters["exact"] = {{"relative_tolerance", options_.relative_tolerance},
+                             {"canonical_chain", canonical_.describe()},
+                             {"cell_rule", "tensor Gauss-Legendre; iterated, clipped to the support, on singular circles"},
+                             {"points_per_axis", points_per_axis},
+                             {"singular_cell_nodes", kSingularCellNodes}};
+  return out;
 }
 
 GridDensity SE2ExactDensity::on_grid(const GridDensity& grid) const {

@@ -17,6 +17,7 @@
 // relative accuracy. For K = 2 the position density is the closed form with K = 3's Jacobian.
 #include <complex>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "kinerr/core/provenance.hpp"
@@ -98,16 +99,29 @@ class SE2ExactDensity {
   /// cartesian_xytheta (full density; @throws InvalidInput if has_full_density() is false).
   /// Sets method "exact", sampling "point values" and parameters.
   GridDensity on_grid(const GridDensity& grid) const;
+  /// Cell averages of the position density on a cartesian_xy grid, the quantity that brute force
+  /// and Monte Carlo histograms estimate (docs/conventions.md §15, "Cell averages"): the tensor
+  /// Gauss-Legendre rule with `points_per_axis` nodes per axis where the density is smooth; in
+  /// cells that a singular circle crosses (the jumps at the support's edges, the fold circles) an
+  /// iterated kSingularCellNodes-point rule whose ranges are clipped to the support annulus. Sets method "exact" and sampling "cell averages ...".
+  /// @throws InvalidInput ("grid") for another grid kind, ("points_per_axis") outside [1, 16].
+  GridDensity cell_averages(const GridDensity& grid, int points_per_axis) const;
 
   /// Canonical-frame position density (no base transform): the boundary value analysis and the
   /// Fourier boundary correction use it.
   double canonical_position(double x, double y) const;
 
   static constexpr int kMaxOrientationTerms = 1 << 16;
+  static constexpr int kSingularCellNodes = 8;
 
  private:
   double position_2r(double x, double y) const;
   double position_3r(double x, double y) const;
+  /// Radii (about the base's origin) of the circles where the position density jumps or is
+  /// infinite: the reach and the fold circles (3R), the two boundary circles (2R).
+  std::vector<double> singular_radii() const;
+  /// The annulus inner <= |x - base origin| <= outer that holds the position density's support.
+  std::pair<double, double> support_radii() const;
   class JointPdf;
   CanonicalChain canonical_;
   std::vector<std::shared_ptr<const JointPdf>> pdfs_;
