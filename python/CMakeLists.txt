@@ -16,6 +16,8 @@ pybind11_add_module(_core MODULE NO_EXTRAS
   src/sampling.cpp
   src/run.cpp
   src/results.cpp
+  src/spatial.cpp
+  src/sweep.cpp
 )
 target_link_libraries(_core PRIVATE kinerr::app yaml-cpp)
 target_compile_definitions(_core PRIVATE KINERR_VERSION="${PROJECT_VERSION}")
@@ -24,7 +26,8 @@ if(KINERR_IS_TOP_LEVEL)
   target_compile_options(_core PRIVATE -Wall -Wextra $<$<BOOL:${KINERR_WARNINGS_AS_ERRORS}>:-Werror>)
 endif()
 
-foreach(file __init__.py config.py results.py plotting.py _core.pyi py.typed)
+foreach(file __init__.py config.py config_spatial.py results.py spatial.py sweeps.py plotting.py
+             _core.pyi py.typed)
   configure_file(kinerr/${file} ${KINERR_PYTHON_PACKAGE_DIR}/${file} COPYONLY)
 endforeach()
 
@@ -36,7 +39,8 @@ set(KINERR_PYTHON_INSTALL_DIR
     CACHE STRING "Where `cmake --install` puts the Python package kinerr, relative to the prefix")
 if(KINERR_INSTALL)
   install(TARGETS _core LIBRARY DESTINATION ${KINERR_PYTHON_INSTALL_DIR}/kinerr COMPONENT python)
-  install(FILES kinerr/__init__.py kinerr/config.py kinerr/results.py kinerr/plotting.py
+  install(FILES kinerr/__init__.py kinerr/config.py kinerr/config_spatial.py kinerr/results.py
+                kinerr/spatial.py kinerr/sweeps.py kinerr/plotting.py
                 kinerr/_core.pyi kinerr/py.typed
           DESTINATION ${KINERR_PYTHON_INSTALL_DIR}/kinerr COMPONENT python)
 endif()

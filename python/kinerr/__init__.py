@@ -19,15 +19,18 @@ messages the `kinerr` command-line tool prints.
 
 Configurations as typed keyword-argument objects (every key of docs/config.md): kinerr.config;
 query answers, report and notebook views of results: kinerr.results (attached to RunResult);
-matplotlib pictures: kinerr.plotting (imports matplotlib when used).
+matplotlib pictures: kinerr.plotting (imports matplotlib when used). Spatial arms:
+kinerr.config.SpatialRun, executed by kinerr.config.execute into a kinerr.spatial.SpatialResult;
+sweeps: kinerr.sweep(run) into a kinerr.sweeps.SweepResult.
 """
 
 from . import _core
 from ._core import *  # noqa: F401,F403  (every public name of the compiled module; see _core.pyi)
-from . import config, results
+from . import config, results, spatial, sweeps
+from .sweeps import sweep
 
 results.install()
 
 __version__: str = _core.__version__
 
-__all__ = sorted(name for name in dir(_core) if not name.startswith("_"))
+__all__ = sorted([name for name in dir(_core) if not name.startswith("_")] + ["sweep"])

@@ -34,7 +34,7 @@ __all__ = [
     "GaussLegendre", "Resolution", "Window", "Fourier", "BruteForce", "MonteCarlo", "Methods",
     "Limits", "Cartesian", "Polar", "Orientation", "Full", "Grids", "Outputs", "Queries", "Run",
     "SPECS", "execute", "from_tree",
-]
+]  # + the spatial and sweep objects of kinerr.config_spatial (imported at the end)
 
 
 def config_error(field: str, problem: str) -> Exception:
@@ -177,6 +177,8 @@ def _tree(value: Any) -> Any:
         return value.to_tree()
     if isinstance(value, list):
         return [_tree(v) for v in value]
+    if isinstance(value, dict):  # {name: value} mappings (URDF joints)
+        return {k: _tree(v) for k, v in value.items()}
     return value
 
 
@@ -387,6 +389,11 @@ class Run(Spec):
         """
         return _core._run_config_from_tree(self.to_tree(), source)
 
+    def to_sweep_config(self, source: str = "<python>") -> Any:
+        """The C++ SweepConfig of a Run with a `sweep` (the reader of `kinerr sweep`; sweep.csv
+        is read next to `source`). Raises ConfigError as a file with the same keys would."""
+        return _core._sweep_config_from_tree(self.to_tree(), source)
+
 
 # Every mapping of the schema, by its YAML path ("[]" for list items); the parity test walks it.
 SPECS: dict[str, tuple[type, ...]] = {
@@ -405,10 +412,16 @@ SPECS: dict[str, tuple[type, ...]] = {
 }
 
 
-def execute(run: Run) -> Any:
-    """Builds the RunConfig of `run` and executes it as `kinerr run` would (a RunResult)."""
+def execute(run: Any) -> Any:
+    """Executes `run` as `kinerr run` would: a Run gives a RunResult, a SpatialRun a
+    kinerr.spatial.SpatialResult (a Run with a sweep section: use kinerr.sweep)."""
+    if isinstance(run, SpatialRun):
+        from .spatial import SpatialResult
+
+        return SpatialResult(_core.execute_spatial_run(run.to_spatial_config()))
     if not isinstance(run, Run):
-        raise config_error("run", f"must be a kinerr.config.Run, got {_describe(run)}")
+        raise config_error("run", "must be a kinerr.config.Run or SpatialRun, got "
+                           f"{_describe(run)}")
     return _core.execute_run(run.to_run_config())
 
 
@@ -433,12 +446,17 @@ def from_tree(tree: dict, path: str = "") -> Spec:
     if not isinstance(tree, dict):
         raise config_error(path or "(top level)", f"must be a mapping, got {_describe(tree)}")
     cls = _pick(path, tree)
+    if not path and isinstance(tree.get("chain"), dict) and any(
+            k in tree["chain"] for k in ("dh", "poe", "urdf")):
+        return build_from_tree(tree, SpatialRun)
     kwargs = {}
     for name, value in tree.items():
         if name in cls._fixed:
             continue
         child = f"{path}.{name}" if path else name
-        if isinstance(value, dict) and (child in SPECS or child.endswith("joint_error")):
+        if child == "sweep" and isinstance(value, dict):
+            value = build_from_tree(value, Sweep, "sweep")
+        elif isinstance(value, dict) and (child in SPECS or child.endswith("joint_error")):
             value = from_tree(value, child)
         elif isinstance(value, list) and child == "chain.links":
             value = [from_tree(v, "chain.links[]") for v in value]
@@ -448,3 +466,13 @@ def from_tree(tree: dict, path: str = "") -> Spec:
                                                f"{path}.components[]")) for v in value]
         kwargs[name] = value
     return cls(**kwargs)
+
+
+# The spatial-arm and sweep objects live in config_spatial (which builds on the kinds above) and
+# are part of this namespace; `sweep` is a key of the top level read by `kinerr sweep` only.
+from .config_spatial import *  # noqa: E402,F401,F403
+from .config_spatial import SpatialRun, Sweep, build_from_tree  # noqa: E402
+from . import config_spatial as _spatial  # noqa: E402
+
+__all__ += _spatial.__all__
+Run._keys = Run._keys + (Key("sweep", Nested(Sweep), doc="kinerr sweep only"),)

@@ -14,7 +14,8 @@ import numpy as np
 
 from . import _core
 
-__all__ = ["position_density", "orientation_marginal", "monte_carlo_vs_fourier", "density_xy"]
+__all__ = ["position_density", "orientation_marginal", "monte_carlo_vs_fourier", "density_xy",
+           "plot_workspace"]
 
 
 def _axes(ax: Any, count: int = 1) -> Any:
@@ -129,3 +130,34 @@ def monte_carlo_vs_fourier(result: Any, grid: str = "cartesian", ax: Any = None,
         for mesh in a.collections[:1]:
             mesh.set_clim(0.0, top)
     return axes
+
+
+def plot_workspace(result: Any, ax: Any = None, cmap: str = "viridis_r",
+                   colorbar: bool = True, title: Optional[str] = None) -> Any:
+    """The workspace picture of a sweep (kinerr.sweep's SweepResult), as `kinerr sweep` draws
+    NAME-sweep.png: every pose's target point (x0, y0) coloured by the picture's column
+    (sweep.picture: P(|x - x0| < E) or the radius holding P; the default colour map makes worse
+    darker), the worst pose's nominal arm drawn and its point ringed. Artists, in order:
+    ax.collections[0] the points (array: the column), ax.collections[1] the ring; ax.lines[0]
+    the worst pose's arm. Returns `ax`."""
+    ax = _axes(ax)
+    column = result.picture_column
+    x, y, c = result.column("x0"), result.column("y0"), result.column(column)
+    if result.worse_is_larger and cmap == "viridis_r":
+        cmap = "viridis"  # dark = worse either way
+    points = ax.scatter(x, y, c=c, cmap=cmap, s=18, zorder=2)
+    w = result.worst_pose
+    arm = np.asarray(result.nominal_arm(w))
+    ax.plot(arm[:, 0], arm[:, 1], "-o", color="tab:red", markersize=3, linewidth=1.5,
+            label=f"worst pose {int(result.column('pose')[w])}", zorder=3)
+    ax.scatter([x[w]], [y[w]], s=160, facecolors="none", edgecolors="tab:red", linewidths=1.5,
+               zorder=4)
+    unit = result.config.run.chain.length_unit
+    ax.set_xlabel(f"x [{unit}]")
+    ax.set_ylabel(f"y [{unit}]")
+    ax.set_aspect("equal")
+    ax.legend(fontsize=8, loc="best")
+    if colorbar:
+        ax.figure.colorbar(points, ax=ax, label=column)
+    ax.set_title(title if title is not None else f"{result.config.run.name}: {column}")
+    return ax

@@ -15,11 +15,15 @@
 #include <nlohmann/json.hpp>
 
 #include "kinerr/app/provenance_json.hpp"
-#include "kinerr/core/grid.hpp"
 #include "kinerr/circle/joint_error.hpp"
+#include "kinerr/core/grid.hpp"
 #include "kinerr/se2/chain.hpp"
 #include "kinerr/se2/factorize.hpp"
 #include "kinerr/se2/link_error.hpp"
+
+namespace YAML {
+class Node;
+}
 
 namespace kinerr::python {
 
@@ -68,6 +72,10 @@ std::vector<py::ssize_t> grid_shape(const GridDensity& density);
 /// One-dimensional complex numpy array holding a copy of `values`.
 py::array_t<std::complex<double>> complex_array(const std::vector<std::complex<double>>& values);
 
+/// A Python configuration tree (dicts, lists, str, int, float, bool) as the YAML node tree a file
+/// would give (results.cpp); `path` names the node in type errors.
+YAML::Node to_node(py::handle object, const std::string& path);
+
 void bind_errors(py::module_& m);
 void bind_se2(py::module_& m);
 void bind_models(py::module_& m);
@@ -80,5 +88,7 @@ void bind_fourier(py::module_& m);
 void bind_sampling(py::module_& m);
 void bind_run(py::module_& m);
 void bind_results(py::module_& m);
+void bind_spatial(py::module_& m);
+void bind_sweep(py::module_& m);
 
 }  // namespace kinerr::python

@@ -119,4 +119,6 @@ PYBIND11_MODULE(_core, m) {
   bind_sampling(m);
   bind_run(m);
   bind_results(m);
+  bind_spatial(m);
+  bind_sweep(m);
 }

@@ -13,8 +13,6 @@
 
 namespace kinerr::python {
 
-namespace {
-
 /// A Python tree (dict, list, tuple, str, int, float, bool; None entries of a dict left out) as
 /// the YAML node tree a file would give. Numbers become the scalars YAML would hold (Python's
 /// repr: the shortest text that reads back as the same double); strings are tagged as quoted,
@@ -50,6 +48,8 @@ YAML::Node to_node(py::handle object, const std::string& path) {
   throw py::type_error(path + ": cannot be written as a configuration value: " +
                        py::repr(object).cast<std::string>());
 }
+
+namespace {
 
 /// The report `kinerr run` writes (NAME-report.json), written by write_run_outputs() itself into
 /// a temporary directory (the CLI's own code path, so the two cannot differ) and read back.

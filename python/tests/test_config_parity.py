@@ -1,7 +1,8 @@
 """Parity of kinerr.config with the configuration schema.
 
-* Every key of docs/config.md (the key table and the family, p-grid and window tables) has a
-  Python spelling: a keyword argument of the class of its mapping (kinerr.config.SPECS).
+* Every key of docs/config.md (the key table and the family, p-grid and window tables, and the
+  tables of every later section: sweep, spatial arms, ...) has a Python spelling: a keyword
+  argument of the class of its mapping (kinerr.config.SCHEMA, by section).
 * Every mapping's keyword arguments are exactly the keys the C++ reader allows there: an unknown
   key is sent through the reader at each mapping and the "(allowed: ...)" list of its message is
   compared with the class (so a key added to the reader fails here until it is bound).
@@ -39,11 +40,22 @@ def mapping_keys(span, path):
     return found
 
 
-def doc_keys(source_dir):
-    """(mapping path, key) for every key docs/config.md documents."""
+def doc_sections(source_dir):
+    """docs/config.md by section: {"planar": the text before the first "## " heading, then each
+    "## " section by the first `name` of its heading (else its first word, lower case)}."""
     text = (source_dir / "docs" / "config.md").read_text()
-    # The planar run schema; the sweep and spatial-arm sections have no Python spelling yet.
-    text = text.split("\n## `sweep`")[0].split("\n## Spatial arms")[0]
+    parts = re.split(r"\n(?=## )", text)
+    sections = {"planar": parts[0]}
+    for part in parts[1:]:
+        heading = part.splitlines()[0]
+        named = re.search(r"`([a-z_0-9]+)`", heading)
+        sections[named.group(1) if named else heading[3:].split()[0].lower()] = part
+    return sections
+
+
+def doc_keys(source_dir):
+    """(mapping path, key) for every key of the planar run schema in docs/config.md."""
+    text = doc_sections(source_dir)["planar"]
     keys = set()
     tables = re.split(r"\n(?=[^|\n][^\n]*\n\n?\|)", text)
     for line in text.splitlines():
@@ -89,6 +101,101 @@ def doc_keys(source_dir):
                 keys.add((path, word))
     keys.add(("chain.links[].joint_error", "offset"))  # "Every family but exact takes an offset"
     return keys
+
+
+def split_top(text):
+    """Items of a comma-separated list at bracket depth 0."""
+    items, depth, current = [], 0, ""
+    for ch in text:
+        depth += ch in "{[" and 1 or (ch in "}]" and -1 or 0)
+        if ch == "," and depth == 0:
+            items.append(current.strip())
+            current = ""
+        else:
+            current += ch
+    return [i for i in items + [current.strip()] if i]
+
+
+def spelled_keys(value, path):
+    """(path, key) pairs a value spelling names: `{k1, k2: {...}}` keys of `path`, `[{...}]` keys
+    of `path[]`; upper-case names (JOINT) and symbols ([rho, phi], ...) are placeholders."""
+    value, keys = value.strip(), set()
+    if value.startswith("{"):
+        for item in split_top(value[1:-1]):
+            name, _, rest = item.partition(":")
+            if re.fullmatch(r"[a-z_0-9]+", name.strip()):
+                keys.add((path, name.strip()))
+                keys |= spelled_keys(rest, f"{path}.{name.strip()}")
+    elif value.startswith("[") and value[1:].lstrip().startswith("{"):
+        keys |= spelled_keys(split_top(value[1:-1])[0], f"{path}[]")
+    return keys
+
+
+def section_keys(text):
+    """(mapping path, key) for every key a table row of a section spells: first-column spans
+    `a.b.key` or `key: {spelling}` (a bare `key` after another span of its row is that span's
+    sibling), and second-column spans `{spelling}` of the row's keys."""
+    keys = set()
+    for line in text.splitlines():
+        if not line.startswith("| `"):
+            continue
+        cells = [c.strip() for c in re.split(r"(?<!\\)\|", line.strip("|"))]  # not at \|
+        row = []
+        for span in re.findall(r"`([^`]+)`", cells[0]):
+            name, _, value = span.partition(":")
+            name = name.strip()
+            if "." not in name and row:
+                name = f"{row[-1].rpartition('.')[0]}.{name}".lstrip(".")
+            row.append(name)
+            path, _, key = name.rpartition(".")
+            keys.add((path, key))
+            keys |= spelled_keys(value, name)
+        for span in re.findall(r"`([^`]+)`", cells[1]) if len(cells) > 1 else []:
+            if span.startswith("{"):
+                for name in row:
+                    keys |= spelled_keys(span, name)
+    return keys
+
+
+def schema_has(specs, path, key):
+    """Whether the mapping at `path` has `key`. A path matches a schema path that equals it or
+    ends with it (`link_error` is chain.dh[].link_error); a bare top-level name that is not a
+    key of the top level may name a nested mapping (`joint_error`: a joint's error)."""
+    def names(p):
+        return set().union(*({k.name for k in c._keys} | set(c._fixed) for c in specs[p]))
+
+    paths = [p for p in specs if p == path or p.endswith("." + path)] if path else [""]
+    if any(key in names(p) for p in paths):
+        return True
+    return not path and any(p.endswith("." + key) for p in specs)
+
+
+def test_every_documented_section_key_has_a_python_spelling(source_dir):
+    """Every section of docs/config.md has its schema in kinerr.config.SCHEMA, and every key its
+    tables spell (sweep, spatial arms, and any section added later) has a Python spelling."""
+    sections = doc_sections(source_dir)
+    assert {"planar", "sweep", "spatial"} <= set(sections)
+    missing_sections = sorted(set(sections) - set(kc.SCHEMA))
+    assert not missing_sections, f"config.md sections with no kinerr.config schema: {missing_sections}"
+    for name, text in sections.items():
+        if name == "planar":
+            continue  # test_every_documented_key_has_a_python_spelling
+        keys = section_keys(text)
+        assert keys, f"section {name}: no key table found"
+        missing = sorted(f"{p}.{k}" if p else k for p, k in keys
+                         if not schema_has(kc.SCHEMA[name], p, k))
+        assert not missing, f"section {name}: documented keys with no kinerr.config spelling: {missing}"
+
+
+def test_section_key_reader_sees_the_spatial_table(source_dir):
+    """The generic reader finds what the spatial table spells (so it cannot pass vacuously)."""
+    keys = section_keys(doc_sections(source_dir)["spatial"])
+    for expected in [("chain.dh[]", "link_error"), ("chain.poe.home", "rpy"), ("chain", "tip_link"),
+                     ("methods.monte_carlo.qmc", "replicates"), ("queries[]", "centre"),
+                     ("chain.tool", "xyz"), ("", "threads"), ("link_error", "covariance")]:
+        assert expected in keys
+    assert not schema_has(kc.SCHEMA["spatial"], "chain.dh[]", "zz_not_a_key")
+    assert ("sweep.picture", "radius") in section_keys(doc_sections(source_dir)["sweep"])
 
 
 def python_keys(path):
@@ -158,6 +265,8 @@ def reader_allowed(path, cls):
 def test_keywords_are_the_readers_keys(path, cls):
     allowed = reader_allowed(path, cls)
     ours = {k.name for k in cls._keys} | set(cls._fixed)
+    if cls is kc.Run:  # `sweep` is read by kinerr sweep (parse_sweep_config), refused by run
+        ours -= {"sweep"}
     if cls is kc.Exact:  # the reader takes `offset` for every family and refuses it for exact
         ours |= {"offset"}
     assert ours == allowed, f"{path} ({cls.__name__}): Python {sorted(ours)}, reader {sorted(allowed)}"

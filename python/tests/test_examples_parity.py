@@ -6,7 +6,10 @@ the wall times).
 The examples are reduced the same way on both sides so that the test is fast: Monte Carlo and
 brute-force samples, grid counts, band limits, p-nodes and resolution tolerances are capped
 (reduce()), tool-frame examples lose their joint queries, and the result is written as YAML for
-the CLI. The typed objects are built from the reduced tree with kinerr.config.from_tree.
+the CLI. The typed objects are built from the reduced tree with kinerr.config.from_tree. Spatial
+arms (`kinerr run`, reduce_spatial()) and sweeps (`kinerr sweep`, reduce_sweep()) are compared the
+same way: every .npy and sidecar of the spatial run and its report; the sweep's table (.npy),
+sidecar and CSV columns.
 """
 
 import json
@@ -60,21 +63,26 @@ def reduce(tree, source_dir):
     return tree
 
 
-def planar_run_examples(directory):
-    """The examples `kinerr run` reads as planar configurations: spatial arms (chain.dh, .poe,
-    .urdf) and sweeps have no typed Python configuration yet."""
-    names = []
-    for path in sorted(directory.glob("*.yaml")):
-        tree = yaml.safe_load(path.read_text())
-        chain = tree.get("chain") or {}
-        if "sweep" in tree or any(k in chain for k in ("dh", "poe", "urdf")):
-            continue
-        names.append(path.name)
-    return names
+def kind_of(tree):
+    chain = tree.get("chain") or {}
+    if "sweep" in tree:
+        return "sweep"
+    return "spatial" if any(k in chain for k in ("dh", "poe", "urdf")) else "planar"
 
 
-EXAMPLES = planar_run_examples(__import__("pathlib").Path(
-    __import__("os").environ.get("KINERR_SOURCE_DIR", ".")).joinpath("examples"))
+def examples_of(directory, kind):
+    """The examples the CLI runs as `kind`: planar (`kinerr run`), spatial (`kinerr run`, chain
+    with dh, poe or urdf) or sweep (`kinerr sweep`)."""
+    return [p.name for p in sorted(directory.glob("*.yaml"))
+            if kind_of(yaml.safe_load(p.read_text())) == kind]
+
+
+SOURCE = __import__("pathlib").Path(__import__("os").environ.get("KINERR_SOURCE_DIR", "."))
+EXAMPLES = examples_of(SOURCE / "examples", "planar")
+SPATIAL_EXAMPLES = examples_of(SOURCE / "examples", "spatial")
+SWEEP_EXAMPLES = examples_of(SOURCE / "examples", "sweep")
+MAX_SO3_BAND_LIMIT = 16
+MAX_SWEEP_COUNT = 3
 
 
 def strip_times(report):
@@ -90,8 +98,11 @@ def strip_times(report):
 
 
 def test_every_example_is_covered(source_dir):
-    assert len(EXAMPLES) >= 9
-    assert EXAMPLES == planar_run_examples(source_dir / "examples")
+    """Every example is planar, spatial or a sweep, and each kind is compared below."""
+    assert len(EXAMPLES) >= 9 and len(SPATIAL_EXAMPLES) >= 4 and len(SWEEP_EXAMPLES) >= 1
+    every = sorted(p.name for p in (source_dir / "examples").glob("*.yaml"))
+    assert sorted(EXAMPLES + SPATIAL_EXAMPLES + SWEEP_EXAMPLES) == every
+    assert EXAMPLES == examples_of(source_dir / "examples", "planar")
 
 
 @pytest.mark.parametrize("example", EXAMPLES)
@@ -119,3 +130,81 @@ def test_python_objects_equal_cli(example, source_dir, cli, tmp_path):
     assert compared == len(list(out.glob("*.npy")))
     cli_report = json.loads((out / f"{name}-report.json").read_text())
     assert strip_times(result.report()) == strip_times(cli_report)
+
+
+def reduce_spatial(tree, source_dir):
+    """A spatial example with capped Monte Carlo samples and SO(3) band limit, its first Gaussian
+    order only, the URDF path absolute."""
+    methods = tree["methods"]
+    methods["monte_carlo"]["samples"] = min(methods["monte_carlo"]["samples"], MAX_SAMPLES)
+    if "gaussian" in methods:  # each order costs seconds (its ball integrals), not samples
+        methods["gaussian"] = methods["gaussian"][:1]
+    if "so3_orientation" in methods:
+        so3 = methods["so3_orientation"]
+        so3["band_limit"] = min(so3["band_limit"], MAX_SO3_BAND_LIMIT)
+    if "urdf" in tree["chain"]:
+        tree["chain"]["urdf"] = str(source_dir / "examples" / tree["chain"]["urdf"])
+    tree["outputs"] = {"npy": True, "png": False, "report": True}
+    return tree
+
+
+@pytest.mark.parametrize("example", SPATIAL_EXAMPLES)
+def test_spatial_objects_equal_cli(example, source_dir, cli, tmp_path):
+    tree = reduce_spatial(yaml.safe_load((source_dir / "examples" / example).read_text()),
+                          source_dir)
+    config_path = tmp_path / example
+    config_path.write_text(yaml.safe_dump(tree, sort_keys=False))
+    out = tmp_path / "out"
+    subprocess.run([cli, "run", str(config_path), "--out", str(out)],
+                   check=True, capture_output=True, text=True)
+
+    run = kc.from_tree(tree)
+    assert isinstance(run, kc.SpatialRun)
+    result = kc.execute(run)
+    name = tree.get("name", "run")
+    for stem, density in result.densities.items():
+        expected = np.load(out / f"{name}-{stem}.npy")
+        assert np.array_equal(np.asarray(density.values).reshape(expected.shape), expected), stem
+        sidecar = json.loads((out / f"{name}-{stem}.json").read_text())
+        assert result.sidecars[stem] == sidecar, stem
+        assert density.parameters == sidecar["parameters"], stem
+    assert len(result.densities) == len(list(out.glob("*.npy")))
+    report, cli_report = result.report(), json.loads((out / f"{name}-report.json").read_text())
+    report.pop("seconds"), cli_report.pop("seconds")
+    assert report == cli_report
+
+
+def reduce_sweep(tree, source_dir):
+    """A sweep example with at most MAX_SWEEP_COUNT angles per joint and capped p-nodes."""
+    tree = reduce(tree, source_dir)
+    sweep = tree["sweep"]
+    if "grid" in sweep:
+        sweep["grid"] = [[a, b if min(n, MAX_SWEEP_COUNT) > 1 else a, min(n, MAX_SWEEP_COUNT)]
+                         for a, b, n in sweep["grid"]]
+    if "list" in sweep:
+        sweep["list"] = sweep["list"][:MAX_SWEEP_COUNT]
+    if "csv" in sweep:
+        sweep["csv"] = str(source_dir / "examples" / sweep["csv"])
+    return tree
+
+
+@pytest.mark.parametrize("example", SWEEP_EXAMPLES)
+def test_sweep_objects_equal_cli(example, source_dir, cli, tmp_path):
+    tree = reduce_sweep(yaml.safe_load((source_dir / "examples" / example).read_text()),
+                        source_dir)
+    config_path = tmp_path / example
+    config_path.write_text(yaml.safe_dump(tree, sort_keys=False))
+    out = tmp_path / "out"
+    subprocess.run([cli, "sweep", str(config_path), "--out", str(out)],
+                   check=True, capture_output=True, text=True)
+
+    run = kc.from_tree(tree)
+    assert isinstance(run, kc.Run) and isinstance(run.sweep, kc.Sweep)
+    result = kinerr.sweep(run)
+    name = tree.get("name", "run")
+    expected = np.load(out / f"{name}-sweep.npy")
+    assert result.values.shape == expected.shape and len(result) > 1
+    assert np.array_equal(result.values, expected)
+    assert result.sidecar() == json.loads((out / f"{name}-sweep.json").read_text())
+    table = result.to_pandas()
+    assert list(table.columns) == (out / f"{name}-sweep.csv").read_text().splitlines()[0].split(",")

@@ -333,8 +333,6 @@ bool is_spatial_config_file(const std::filesystem::path& path) {
 }
 
 SpatialRunConfig parse_spatial_config(const std::string& yaml_text, const std::string& source) {
-  SpatialRunConfig config;
-  config.source = source;
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
@@ -342,6 +340,12 @@ SpatialRunConfig parse_spatial_config(const std::string& yaml_text, const std::s
     throw ConfigError(source, "",
                       "malformed YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
+  return parse_spatial_config(root, source);
+}
+
+SpatialRunConfig parse_spatial_config(const YAML::Node& root, const std::string& source) {
+  SpatialRunConfig config;
+  config.source = source;
   const Node top(root, "", &config.source);
   if (!top.present()) throw ConfigError(source, "", "the file is empty");
   top.keys({"name", "units", "chain", "methods", "queries", "outputs", "threads", "angle_density"});

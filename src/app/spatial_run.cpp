@@ -260,56 +260,66 @@ GridDensity projection(const SpatialRunResult& r, int i, int j, const char* ni, 
 
 }  // namespace
 
+std::vector<SpatialDensity> spatial_densities(const SpatialRunResult& r) {
+  std::vector<SpatialDensity> out;
+  out.push_back(
+      {"angle-error-monte_carlo",
+       angle_grid(r, r.angle_density_mc, "monte_carlo"),
+       {{"parameters",
+         {{"samples", r.config.monte_carlo.samples}, {"standard_error", r.angle_density_mc_se}}},
+        {"quantity", "rotation angle of R_nom^T R_end, density w.r.t. d omega"}}});
+  if (!r.angle_density_so3.empty())
+    out.push_back({"angle-error-so3",
+                   angle_grid(r, r.angle_density_so3, "so3"),
+                   {{"parameters", {{"band_limit", *r.config.so3_band_limit}}},
+                    {"quantity",
+                     "rotation angle of R_nom^T R_end, density w.r.t. d omega (cell averages of "
+                     "the closed-form P(angle < delta))"}}});
+  const char* names[3] = {"x", "y", "z"};
+  const int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+  for (const auto& p : pairs) {
+    GridDensity d = projection(r, p[0], p[1], names[p[0]], names[p[1]]);
+    const std::string stem = "position-" + d.axes[0].name + d.axes[1].name;
+    out.push_back(
+        {stem,
+         std::move(d),
+         {{"parameters", {{"samples", r.position_samples.size()}}},
+          {"quantity", "tool-point projection, histogram of the first Monte Carlo samples"}}});
+  }
+  return out;
+}
+
 void write_spatial_outputs(const SpatialRunResult& r, const std::filesystem::path& dir) {
   const std::string& name = r.config.name;
   if (r.config.report)
     write_file_atomically(dir / (name + "-report.json"), spatial_report(r).dump(2) + "\n");
-  const GridDensity mc = angle_grid(r, r.angle_density_mc, "monte_carlo");
-  std::optional<GridDensity> so3;
-  if (!r.angle_density_so3.empty()) so3 = angle_grid(r, r.angle_density_so3, "so3");
-  const char* names[3] = {"x", "y", "z"};
-  const int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
-  std::vector<GridDensity> projections;
-  for (const auto& p : pairs)
-    projections.push_back(projection(r, p[0], p[1], names[p[0]], names[p[1]]));
-  if (r.config.npy) {
-    write_density(
-        dir / (name + "-angle-error-monte_carlo"), mc,
-        {{"parameters",
-          {{"samples", r.config.monte_carlo.samples}, {"standard_error", r.angle_density_mc_se}}},
-         {"quantity", "rotation angle of R_nom^T R_end, density w.r.t. d omega"}});
-    if (so3)
-      write_density(
-          dir / (name + "-angle-error-so3"), *so3,
-          {{"parameters", {{"band_limit", *r.config.so3_band_limit}}},
-           {"quantity",
-            "rotation angle of R_nom^T R_end, density w.r.t. d omega (cell averages of the "
-            "closed-form P(angle < delta))"}});
-    for (std::size_t k = 0; k < 3; ++k)
-      write_density(
-          dir / (name + "-position-" + projections[k].axes[0].name + projections[k].axes[1].name),
-          projections[k],
-          {{"parameters", {{"samples", r.position_samples.size()}}},
-           {"quantity", "tool-point projection, histogram of the first Monte Carlo samples"}});
-  }
+  const std::vector<SpatialDensity> densities = spatial_densities(r);
+  if (r.config.npy)
+    for (const SpatialDensity& d : densities)
+      write_density(dir / (name + "-" + d.stem), d.density, d.extra);
   if (r.config.png) {
+    const GridDensity* mc = &densities[0].density;
+    const GridDensity* so3 =
+        densities[1].stem == "angle-error-so3" ? &densities[1].density : nullptr;
+    const int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
     for (std::size_t k = 0; k < 3; ++k) {
+      const GridDensity& projection = densities[densities.size() - 3 + k].density;
       DensityFigure fig;
-      fig.title = name + ": tool point, " + projections[k].axes[0].name + "-" +
-                  projections[k].axes[1].name + " projection (Monte Carlo), nominal arm";
-      fig.panels = {{&projections[k], "monte_carlo"}};
+      fig.title = name + ": tool point, " + projection.axes[0].name + "-" +
+                  projection.axes[1].name + " projection (Monte Carlo), nominal arm";
+      fig.panels = {{&projection, "monte_carlo"}};
       fig.length_unit = r.config.length_unit;
       PolylineOverlay arm;
       for (const auto& p : r.nominal_joints)
         arm.points.emplace_back(p[pairs[k][0]], p[pairs[k][1]]);
       arm.label = "nominal arm";
       fig.polylines.push_back(arm);
-      write_density_figure(dir / (name + "-position-" + projections[k].axes[0].name +
-                                  projections[k].axes[1].name + ".png"),
-                           fig);
+      write_density_figure(
+          dir / (name + "-position-" + projection.axes[0].name + projection.axes[1].name + ".png"),
+          fig);
     }
-    std::vector<OrientationCurve> curves{{&mc, "Monte Carlo"}};
-    if (so3) curves.push_back({&*so3, "SO(3) harmonic analysis"});
+    std::vector<OrientationCurve> curves{{mc, "Monte Carlo"}};
+    if (so3) curves.push_back({so3, "SO(3) harmonic analysis"});
     write_orientation_figure(dir / (name + "-angle-error.png"),
                              name + ": rotation-angle error density", curves);
   }

@@ -5,20 +5,20 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <memory>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <sstream>
 
+#include "app/png_writer.hpp"
 #include "kinerr/app/csv.hpp"
 #include "kinerr/app/io.hpp"
-#include "kinerr/app/provenance_json.hpp"
-#include "app/png_writer.hpp"
 #include "kinerr/app/plot.hpp"
+#include "kinerr/app/provenance_json.hpp"
 #include "kinerr/core/errors.hpp"
 #include "kinerr/core/parallel.hpp"
 #include "kinerr/se2/queries.hpp"
@@ -206,14 +206,27 @@ SweepConfig parse_with_directory(const std::string& yaml_text, const std::string
   } catch (const YAML::Exception& e) {
     throw ConfigError(source, "", std::string("malformed YAML: ") + e.what());
   }
+  SweepConfig config = parse_sweep_config(root, source, directory);
+  config.text_hash = fnv1a(yaml_text);
+  return config;
+}
+
+}  // namespace
+
+SweepConfig parse_sweep_config(const YAML::Node& root, const std::string& source,
+                               const std::filesystem::path& directory) {
   if (!root.IsMap() || !root["sweep"])
     throw ConfigError(source, "sweep", "missing (kinerr sweep needs a sweep section)");
-  const YAML::Node sweep = YAML::Clone(root["sweep"]);
+  const YAML::Node sweep = root["sweep"];
   const bool fixed_target = root["queries"] && root["queries"].IsMap() && root["queries"]["target"];
-  root.remove("sweep");
+  // The run configuration is the tree without its sweep key (the nodes themselves, so that
+  // messages keep the file's line numbers).
+  YAML::Node run(YAML::NodeType::Map);
+  for (const auto& kv : root)
+    if (!(kv.first.IsScalar() && kv.first.Scalar() == "sweep"))
+      run.force_insert(kv.first, kv.second);
   SweepConfig config;
-  config.run = parse_run_config(YAML::Dump(root), source);
-  config.text_hash = fnv1a(yaml_text);
+  config.run = parse_run_config(run, source);
   if (!config.run.queries)
     throw ConfigError(source, "queries", "missing (a sweep evaluates the queries)");
   if (!config.run.fourier)
@@ -228,8 +241,6 @@ SweepConfig parse_with_directory(const std::string& yaml_text, const std::string
   config.sweep.fixed_target = fixed_target;
   return config;
 }
-
-}  // namespace
 
 SweepConfig parse_sweep_config(const std::string& yaml_text, const std::string& source) {
   return parse_with_directory(yaml_text, source, ".");
@@ -528,8 +539,13 @@ void write_sweep_outputs(const SweepConfig& config, const SweepTable& table,
   write_file_atomically(directory / (stem + ".csv"), table_csv(table));
   const std::size_t shape[2] = {table.rows, table.columns.size()};
   write_file_atomically(directory / (stem + ".npy"), encode_npy(shape, table.values));
+  write_file_atomically(directory / (stem + ".json"), sweep_sidecar(config, table).dump(2) + "\n");
+  if (config.run.outputs.png) write_picture(directory / (stem + ".png"), config, table);
+}
+
+nlohmann::json sweep_sidecar(const SweepConfig& config, const SweepTable& table) {
   const std::size_t worst = worst_pose(config, table);
-  nlohmann::json sidecar{
+  return nlohmann::json{
       {"kind", "sweep"},
       {"run", config.run.name},
       {"poses", table.rows},
@@ -553,8 +569,6 @@ void write_sweep_outputs(const SweepConfig& config, const SweepTable& table,
          for (std::size_t r = 0; r < table.rows; ++r) s += table.at(r, table.columns.size() - 1);
          return s;
        }()}};
-  write_file_atomically(directory / (stem + ".json"), sidecar.dump(2) + "\n");
-  if (config.run.outputs.png) write_picture(directory / (stem + ".png"), config, table);
 }
 
 }  // namespace kinerr

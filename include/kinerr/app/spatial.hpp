@@ -13,6 +13,7 @@
 
 #include "kinerr/circle/joint_error.hpp"
 #include "kinerr/circle/line_error.hpp"
+#include "kinerr/core/grid.hpp"
 #include "kinerr/se3/chain.hpp"
 #include "kinerr/se3/gaussian.hpp"
 #include "kinerr/se3/queries.hpp"
@@ -56,6 +57,10 @@ bool is_spatial_config_file(const std::filesystem::path& path);
 
 /// @throws ConfigError ("SOURCE: FIELD (line N): problem").
 SpatialRunConfig parse_spatial_config(const std::string& yaml_text, const std::string& source);
+/// The same for a tree built in code (the Python configuration objects build one): the same rules
+/// and messages; nodes without a position in a file give messages without "(line N)". Relative
+/// URDF paths are read from the folder of `source`.
+SpatialRunConfig parse_spatial_config(const YAML::Node& root, const std::string& source);
 SpatialRunConfig load_spatial_config(const std::filesystem::path& path);
 
 struct SpatialAnswer {
@@ -83,6 +88,17 @@ struct SpatialRunResult {
 SpatialRunResult execute_spatial_run(const SpatialRunConfig& config);
 std::string format_spatial_summary(const SpatialRunResult& result);
 nlohmann::json spatial_report(const SpatialRunResult& result);
+/// One density file of a spatial run: NAME-STEM.npy with its sidecar (density_sidecar(density,
+/// extra)); STEM is "angle-error-monte_carlo", "angle-error-so3" (with so3_orientation) or
+/// "position-xy", "position-xz", "position-yz".
+struct SpatialDensity {
+  std::string stem;
+  GridDensity density;
+  nlohmann::json extra;
+};
+/// The densities write_spatial_outputs() writes, in that order (one place builds them for the
+/// files and for Python).
+std::vector<SpatialDensity> spatial_densities(const SpatialRunResult& result);
 /// NAME-report.json, NAME-angle-error-{so3,monte_carlo}.npy/.json, NAME-spatial.png.
 void write_spatial_outputs(const SpatialRunResult& result, const std::filesystem::path& directory);
 

@@ -14,9 +14,15 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "kinerr/app/config.hpp"
 #include "kinerr/core/progress.hpp"
 #include "kinerr/se2/chain.hpp"
+
+namespace YAML {
+class Node;
+}
 
 namespace kinerr {
 
@@ -43,6 +49,10 @@ struct SweepConfig {
 /// Parses a configuration with a `sweep` section; the rest goes to parse_run_config(). Requires
 /// `queries` and methods.fourier. @throws ConfigError ("SOURCE: sweep.FIELD: problem").
 SweepConfig parse_sweep_config(const std::string& yaml_text, const std::string& source);
+/// The same for a tree built in code (the Python configuration objects build one): the same rules
+/// and messages; sweep.csv is relative to `directory`. text_hash is 0 (no file text).
+SweepConfig parse_sweep_config(const YAML::Node& root, const std::string& source,
+                               const std::filesystem::path& directory);
 /// Reads and parses a file; sweep.csv is relative to the file's directory. @throws ConfigError.
 SweepConfig load_sweep_config(const std::filesystem::path& path);
 
@@ -98,6 +108,10 @@ SweepTable merge_tables(const std::vector<SweepTable>& tables, std::size_t poses
 /// files depend only on the table and the configuration. @throws OutputError.
 void write_sweep_outputs(const SweepConfig& config, const SweepTable& table,
                          const std::filesystem::path& directory);
+
+/// What NAME-sweep.json holds: columns, shape, units, target, frame, band limit, p-grid, the
+/// worst pose and the warnings' total.
+nlohmann::json sweep_sidecar(const SweepConfig& config, const SweepTable& table);
 
 /// Index (row) of the worst pose: smallest picture probability, or largest picture radius.
 std::size_t worst_pose(const SweepConfig& config, const SweepTable& table);
