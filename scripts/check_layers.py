@@ -29,7 +29,7 @@ STAGES = {
             "synthesis", "exact", "resolution", "accuracy", "gaussian", "sampling", "queries",
             "diagnostics"],
     "se3": ["group", "chain", "urdf", "sampling", "gaussian", "queries"],
-    "app": ["csv", "sha256", "provenance_json", "io", "output_set", "png_writer", "plot", "limits", "config",
+    "app": ["csv", "sha256", "provenance_json", "io", "output_set", "png_writer", "plot", "limits", "yaml_field", "config_chain", "config",
             "spatial", "spatial_config", "spatial_run", "resources", "fourier_setup",
             "cross_check", "run", "sweep"],
 }

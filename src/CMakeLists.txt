@@ -70,6 +70,8 @@ endif()
 
 add_library(kinerr_app
   app/csv.cpp
+  app/yaml_field.cpp
+  app/config_chain.cpp
   app/config.cpp
   app/limits.cpp
   app/resources.cpp

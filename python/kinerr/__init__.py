@@ -33,4 +33,4 @@ results.install()
 
 __version__: str = _core.__version__
 
-__all__ = sorted([name for name in dir(_core) if not name.startswith("_")] + ["sweep"])
+__all__ = sorted(name for name in dir(_core) if not name.startswith("_"))

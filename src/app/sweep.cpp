@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "app/png_writer.hpp"
+#include "app/yaml_field.hpp"
 #include "kinerr/app/csv.hpp"
 #include "kinerr/app/io.hpp"
 #include "kinerr/app/plot.hpp"
@@ -26,6 +27,8 @@
 
 namespace kinerr {
 namespace {
+
+using config_detail::Field;
 
 constexpr std::size_t kMaxPoses = 10'000'000;
 
@@ -58,69 +61,65 @@ double angle_factor(const RunConfig& run) {
   return run.angle_unit == "rad" ? 1.0 : std::numbers::pi / 180.0;
 }
 
-std::vector<double> angle_row(const YAML::Node& node, std::size_t links, double factor,
-                              const std::string& source, const std::string& field) {
-  if (!node.IsSequence() || node.size() != links)
-    throw ConfigError(
-        source, field,
-        "expected a list of " + std::to_string(links) + " joint angles (one per link)");
+/// A number as the sweep section reads it (YAML's conversion); nullopt if it is none.
+std::optional<double> sweep_number(const Field& f) {
+  try {
+    return f.node().as<double>();
+  } catch (const YAML::Exception&) {
+    return std::nullopt;
+  }
+}
+
+bool given(const Field& f) { return f.node().IsDefined(); }
+
+std::vector<double> angle_row(const Field& f, std::size_t links, double factor) {
+  if (!f.is_sequence() || f.node().size() != links)
+    f.fail("expected a list of " + std::to_string(links) + " joint angles (one per link)");
   std::vector<double> row;
-  for (const auto& v : node) {
-    double a = 0.0;
-    try {
-      a = v.as<double>();
-    } catch (const YAML::Exception&) {
-      throw ConfigError(source, field, "expected numbers");
-    }
-    if (!std::isfinite(a)) throw ConfigError(source, field, "angles must be finite");
-    row.push_back(a * factor);
+  for (const Field& v : f.items()) {
+    const std::optional<double> a = sweep_number(v);
+    if (!a) f.fail("expected numbers");
+    if (!std::isfinite(*a)) f.fail("angles must be finite");
+    row.push_back(*a * factor);
   }
   return row;
 }
 
-SweepSpec parse_sweep_section(const YAML::Node& node, const RunConfig& run,
-                              const std::string& source, const std::filesystem::path& directory) {
-  if (!node.IsMap())
-    throw ConfigError(source, "sweep", "expected a map with one of grid, list, csv");
-  for (const auto& kv : node) {
-    const std::string key = kv.first.as<std::string>();
+/// The sweep section; its messages name the field without a line (Field::Lines::omit).
+SweepSpec parse_sweep_section(const Field& s, const RunConfig& run,
+                              const std::filesystem::path& directory) {
+  if (!s.is_map()) s.fail("expected a map with one of grid, list, csv");
+  for (const auto& [key, value] : s.entries())
     if (key != "grid" && key != "list" && key != "csv" && key != "picture")
-      throw ConfigError(source, "sweep." + key, "unknown key (expected grid, list, csv, picture)");
-  }
-  const int sources = int(bool(node["grid"])) + int(bool(node["list"])) + int(bool(node["csv"]));
-  if (sources != 1) throw ConfigError(source, "sweep", "give exactly one of grid, list, csv");
+      value.fail("unknown key (expected grid, list, csv, picture)");
+  const Field grid = s.child("grid"), list = s.child("list"), csv = s.child("csv");
+  if (int(given(grid)) + int(given(list)) + int(given(csv)) != 1)
+    s.fail("give exactly one of grid, list, csv");
   const std::size_t links = run.chain.links.size();
   const double factor = angle_factor(run);
   SweepSpec spec;
-  if (const YAML::Node grid = node["grid"]) {
+  if (given(grid)) {
     spec.kind = "grid";
-    if (!grid.IsSequence() || grid.size() != links)
-      throw ConfigError(source, "sweep.grid",
-                        "expected one [from, to, count] per link (" + std::to_string(links) + ")");
+    if (!grid.is_sequence() || grid.node().size() != links)
+      grid.fail("expected one [from, to, count] per link (" + std::to_string(links) + ")");
     std::vector<std::vector<double>> axes;
     std::size_t total = 1;
-    for (std::size_t j = 0; j < links; ++j) {
-      const std::string field = "sweep.grid[" + std::to_string(j) + "]";
-      const YAML::Node g = grid[j];
-      if (!g.IsSequence() || g.size() != 3)
-        throw ConfigError(source, field, "expected [from, to, count]");
-      double from = 0, to = 0, count = 0;
-      try {
-        from = g[0].as<double>(), to = g[1].as<double>(), count = g[2].as<double>();
-      } catch (const YAML::Exception&) {
-        throw ConfigError(source, field, "expected numbers [from, to, count]");
-      }
-      if (!std::isfinite(from) || !std::isfinite(to))
-        throw ConfigError(source, field, "angles must be finite");
-      if (!(count >= 1 && count <= double(kMaxPoses)) || count != std::floor(count))
-        throw ConfigError(source, field, "count must be an integer >= 1");
-      const auto n = static_cast<std::size_t>(count);
-      if (n == 1 && from != to) throw ConfigError(source, field, "count 1 needs from == to");
+    for (const Field& g : grid.items()) {
+      if (!g.is_sequence() || g.node().size() != 3) g.fail("expected [from, to, count]");
+      const auto parts = g.items();
+      const auto from = sweep_number(parts[0]), to = sweep_number(parts[1]),
+                 count = sweep_number(parts[2]);
+      if (!from || !to || !count) g.fail("expected numbers [from, to, count]");
+      if (!std::isfinite(*from) || !std::isfinite(*to)) g.fail("angles must be finite");
+      if (!(*count >= 1 && *count <= double(kMaxPoses)) || *count != std::floor(*count))
+        g.fail("count must be an integer >= 1");
+      const auto n = static_cast<std::size_t>(*count);
+      if (n == 1 && *from != *to) g.fail("count 1 needs from == to");
       std::vector<double> axis(n);
       for (std::size_t i = 0; i < n; ++i)
-        axis[i] = (n == 1 ? from : from + (to - from) * double(i) / double(n - 1)) * factor;
+        axis[i] = (n == 1 ? *from : *from + (*to - *from) * double(i) / double(n - 1)) * factor;
       total *= n;
-      if (total > kMaxPoses) throw ConfigError(source, "sweep.grid", "more than 10^7 poses");
+      if (total > kMaxPoses) grid.fail("more than 10^7 poses");
       axes.push_back(std::move(axis));
     }
     spec.poses.resize(total);
@@ -133,21 +132,18 @@ SweepSpec parse_sweep_section(const YAML::Node& node, const RunConfig& run,
       }
       spec.poses[p] = std::move(angles);
     }
-  } else if (const YAML::Node list = node["list"]) {
+  } else if (given(list)) {
     spec.kind = "list";
-    if (!list.IsSequence() || list.size() == 0)
-      throw ConfigError(source, "sweep.list", "expected a list of poses");
-    if (list.size() > kMaxPoses) throw ConfigError(source, "sweep.list", "more than 10^7 poses");
-    for (std::size_t p = 0; p < list.size(); ++p)
-      spec.poses.push_back(
-          angle_row(list[p], links, factor, source, "sweep.list[" + std::to_string(p) + "]"));
+    if (!list.is_sequence() || list.node().size() == 0) list.fail("expected a list of poses");
+    if (list.node().size() > kMaxPoses) list.fail("more than 10^7 poses");
+    for (const Field& row : list.items()) spec.poses.push_back(angle_row(row, links, factor));
   } else {
     spec.kind = "csv";
     std::string name;
     try {
-      name = node["csv"].as<std::string>();
+      name = csv.node().as<std::string>();
     } catch (const YAML::Exception&) {
-      throw ConfigError(source, "sweep.csv", "expected a file name");
+      csv.fail("expected a file name");
     }
     const std::filesystem::path path =
         std::filesystem::path(name).is_absolute() ? std::filesystem::path(name) : directory / name;
@@ -155,13 +151,11 @@ SweepSpec parse_sweep_section(const YAML::Node& node, const RunConfig& run,
     try {
       table = read_csv(path, "sweep.csv");
     } catch (const InvalidInput& e) {
-      throw ConfigError(source, "sweep.csv", e.what());
+      csv.fail(e.what());
     }
     if (table.columns() != links)
-      throw ConfigError(source, "sweep.csv",
-                        "expected " + std::to_string(links) + " columns (one per link)");
-    if (table.rows.size() > kMaxPoses)
-      throw ConfigError(source, "sweep.csv", "more than 10^7 poses");
+      csv.fail("expected " + std::to_string(links) + " columns (one per link)");
+    if (table.rows.size() > kMaxPoses) csv.fail("more than 10^7 poses");
     for (const auto& row : table.rows) {
       std::vector<double> angles(row);
       for (double& a : angles) a *= factor;
@@ -169,31 +163,28 @@ SweepSpec parse_sweep_section(const YAML::Node& node, const RunConfig& run,
     }
   }
   const QuerySpec& q = *run.queries;
-  if (const YAML::Node picture = node["picture"]) {
-    if (!picture.IsMap() || picture.size() != 1 || !(picture["eps"] || picture["radius"]))
-      throw ConfigError(source, "sweep.picture", "expected {eps: E} or {radius: P}");
-    try {
-      if (picture["eps"]) {
-        const double e = picture["eps"].as<double>();
-        if (std::find(q.eps.begin(), q.eps.end(), e) == q.eps.end())
-          throw ConfigError(source, "sweep.picture.eps", "must be one of queries.eps");
-        spec.picture_eps = e;
-      } else {
-        const double p = picture["radius"].as<double>();
-        if (std::find(q.radius_probabilities.begin(), q.radius_probabilities.end(), p) ==
-            q.radius_probabilities.end())
-          throw ConfigError(source, "sweep.picture.radius", "must be one of queries.radii");
-        spec.picture_radius = p;
-      }
-    } catch (const YAML::Exception&) {
-      throw ConfigError(source, "sweep.picture", "expected a number");
+  if (const Field picture = s.child("picture"); given(picture)) {
+    const Field eps = picture.child("eps"), radius = picture.child("radius");
+    if (!picture.is_map() || picture.node().size() != 1 || !(given(eps) || given(radius)))
+      picture.fail("expected {eps: E} or {radius: P}");
+    const std::optional<double> value = sweep_number(given(eps) ? eps : radius);
+    if (!value) picture.fail("expected a number");
+    if (given(eps)) {
+      if (std::find(q.eps.begin(), q.eps.end(), *value) == q.eps.end())
+        eps.fail("must be one of queries.eps");
+      spec.picture_eps = *value;
+    } else {
+      if (std::find(q.radius_probabilities.begin(), q.radius_probabilities.end(), *value) ==
+          q.radius_probabilities.end())
+        radius.fail("must be one of queries.radii");
+      spec.picture_radius = *value;
     }
   } else if (!q.eps.empty()) {
     spec.picture_eps = q.eps.front();
   } else if (!q.radius_probabilities.empty()) {
     spec.picture_radius = q.radius_probabilities.back();
   } else {
-    throw ConfigError(source, "sweep.picture", "queries has neither eps nor radii to colour by");
+    picture.fail("queries has neither eps nor radii to colour by");
   }
   return spec;
 }
@@ -237,7 +228,8 @@ SweepConfig parse_sweep_config(const YAML::Node& root, const std::string& source
         "a sweep shares one plan: give band_limit and p_grid (the resolution of the longest pose)");
   if (config.run.fourier_spec.frame != "base")  // not checked against Monte Carlo in a sweep
     throw ConfigError(source, "fourier.frame", "a sweep computes in the base frame only");
-  config.sweep = parse_sweep_section(sweep, config.run, source, directory);
+  config.sweep = parse_sweep_section(Field(sweep, "sweep", &source, Field::Lines::omit), config.run,
+                                     directory);
   config.sweep.fixed_target = fixed_target;
   return config;
 }

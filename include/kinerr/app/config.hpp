@@ -119,13 +119,4 @@ std::string read_config_file(const std::filesystem::path& path);
 /// Reads and parses a file. @throws ConfigError (also if the file cannot be read).
 RunConfig load_run_config(const std::filesystem::path& path);
 
-/// Joint-error YAML parsers of this file, shared with the spatial configuration (app/spatial.hpp):
-/// the seven angle families with offsets in `angle_unit`, and the length families (length unit).
-/// @throws ConfigError naming `path`.
-AngleErrorModelPtr parse_angle_error_node(const YAML::Node& node, const std::string& path,
-                                          const std::string& source, const std::string& angle_unit,
-                                          const std::filesystem::path& directory);
-LengthErrorModelPtr parse_length_error_node(const YAML::Node& node, const std::string& path,
-                                            const std::string& source);
-
 }  // namespace kinerr
