@@ -132,19 +132,20 @@ def monte_carlo_vs_fourier(result: Any, grid: str = "cartesian", ax: Any = None,
     return axes
 
 
-def plot_workspace(result: Any, ax: Any = None, cmap: str = "viridis_r",
+def plot_workspace(result: Any, ax: Any = None, cmap: Optional[str] = None,
                    colorbar: bool = True, title: Optional[str] = None) -> Any:
     """The workspace picture of a sweep (kinerr.sweep's SweepResult), as `kinerr sweep` draws
     NAME-sweep.png: every pose's target point (x0, y0) coloured by the picture's column
-    (sweep.picture: P(|x - x0| < E) or the radius holding P; the default colour map makes worse
-    darker), the worst pose's nominal arm drawn and its point ringed. Artists, in order:
+    (sweep.picture: P(|x - x0| < E) or the radius holding P; the default colour map, viridis for
+    a probability and viridis_r for a radius, makes worse darker), the worst pose's nominal arm
+    drawn and its point ringed. Artists, in order:
     ax.collections[0] the points (array: the column), ax.collections[1] the ring; ax.lines[0]
     the worst pose's arm. Returns `ax`."""
     ax = _axes(ax)
     column = result.picture_column
     x, y, c = result.column("x0"), result.column("y0"), result.column(column)
-    if result.worse_is_larger and cmap == "viridis_r":
-        cmap = "viridis"  # dark = worse either way
+    if cmap is None:  # dark = worse: a low probability, a large radius
+        cmap = "viridis_r" if result.worse_is_larger else "viridis"
     points = ax.scatter(x, y, c=c, cmap=cmap, s=18, zorder=2)
     w = result.worst_pose
     arm = np.asarray(result.nominal_arm(w))

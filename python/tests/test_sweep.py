@@ -76,6 +76,7 @@ def test_plot_workspace_artists(result):
     assert np.allclose(np.c_[arm.get_xdata(), arm.get_ydata()], result.nominal_arm(w))
     assert np.allclose(arm.get_xdata()[-1], result.column("x0")[w])  # the arm ends at its point
     assert "p_eps_0.1" in ax.get_title()
+    assert points.get_cmap().name == "viridis"  # a low probability (worse) is dark
     plt.close(fig)
 
 
@@ -87,6 +88,7 @@ def test_plot_workspace_by_radius():
     assert r[by_radius.worst_pose] == r.max()
     ax = kp.plot_workspace(by_radius, colorbar=False)
     assert np.array_equal(np.asarray(ax.collections[0].get_array()), r)
+    assert ax.collections[0].get_cmap().name == "viridis_r"  # a large radius (worse) is dark
     plt.close(ax.figure)
     assert "<img" in by_radius._repr_html_()
 
