@@ -301,3 +301,60 @@ def test_spatial_run_from_objects():
     table = result.to_pandas()
     assert list(table["eps"]) == [0.05, 0.1] and "gaussian_first" in table.columns
     assert "<table>" in result._repr_html_() and "SpatialResult" in repr(result)
+
+
+# The smallest valid keyword arguments of each new class (its required keys).
+MINIMAL = {
+    kc.SpatialLinkError: dict(covariance=[[0.0] * 6] * 6),
+    kc.DHRow: dict(a=1, alpha=0, d=0, theta=0), kc.DHChain: dict(dh=[]),
+    kc.PoE: dict(screws=[]), kc.PoEChain: dict(poe=kc.PoE(screws=[])),
+    kc.URDFChain: dict(urdf="f", base_link="a", tip_link="b"),
+    kc.SO3Orientation: dict(band_limit=8),
+    kc.SpatialMethods: dict(monte_carlo=kc.SpatialMonteCarlo()),
+    kc.SpatialQuery: dict(eps=0.1),
+    kc.SpatialRun: dict(units=kc.Units(length="m", angle="deg"), chain=kc.DHChain(dh=[]),
+                        methods=kc.SpatialMethods(monte_carlo=kc.SpatialMonteCarlo())),
+}
+PLANAR_CLASSES = {c for cs in kc.SPECS.values() for c in cs}
+NEW_CLASSES = sorted({c for cs in list(kc.SPATIAL_SPECS.values()) + list(kc.SWEEP_SPECS.values())
+                      for c in cs if c not in PLANAR_CLASSES}, key=lambda c: c.__name__)
+
+
+def bad_values(kind):
+    """(value, words) pairs a key of this kind refuses: a wrong type and, for numbers, NaN."""
+    if isinstance(kind, (kc.ListOf, kc.MappingOf)):
+        inner = bad_values(kind.item)
+        wrap = (lambda v: {"j": v}) if isinstance(kind, kc.MappingOf) else (lambda v: [v])
+        return [(7, "must be")] + [(wrap(v), w) for v, w in inner]
+    if isinstance(kind, kc.Nested):
+        return [(7, "must be")]
+    if isinstance(kind, kc.Text):
+        return [(7, "must be a string")]
+    if isinstance(kind, (kc.Number, kc.Integer)):
+        return [("1", "must be a"), (float("nan"), "finite")]
+    raise AssertionError(f"no bad values for {kind!r}")
+
+
+@pytest.mark.parametrize("cls", NEW_CLASSES, ids=lambda c: c.__name__)
+def test_every_new_class_refuses_bad_keywords(cls):
+    """Each spatial and sweep class: an unknown name, and per key a wrong type and NaN, raise
+    ConfigError naming the field (as keyword arguments and as attributes)."""
+    with pytest.raises(kinerr.ConfigError) as raised:
+        cls(**MINIMAL.get(cls, {}), zz_unknown=1)
+    assert raised.value.field == f"{cls.__name__}.zz_unknown"
+    checked = 0
+    for key in cls._keys:
+        for value, words in bad_values(key.kind):
+            with pytest.raises(kinerr.ConfigError) as raised:
+                cls(**dict(MINIMAL.get(cls, {}), **{key.name: value}))
+            assert raised.value.field.startswith(f"{cls.__name__}.{key.name}"), raised.value
+            assert words in str(raised.value), str(raised.value)
+            obj = cls(**MINIMAL.get(cls, {}))
+            with pytest.raises(kinerr.ConfigError):
+                setattr(obj, key.name, value)
+            checked += 1
+    assert checked >= len(cls._keys)
+
+
+def test_the_new_classes_are_all_checked():
+    assert len(NEW_CLASSES) == 16 and kc.SpatialRun in NEW_CLASSES and kc.Sweep in NEW_CLASSES
