@@ -79,9 +79,9 @@ URDFChain = _spec("URDFChain", "chain from a URDF file: the joints from base_lin
     Key("tip_link", Text(), required=True), Key("q", MappingOf(N())),
     Key("joint_errors", MappingOf(_errors))] + _ends)
 Qmc = _spec("Qmc", "methods.monte_carlo.qmc: scrambled Sobol' points in `replicates` replicates.",
-            [Key("replicates", I())])
+            [Key("replicates", I(), 16)])
 SpatialMonteCarlo = _spec("SpatialMonteCarlo", "methods.monte_carlo of a spatial run.", [
-    Key("samples", I()), Key("seed", I()), Key("qmc", Nested(Qmc))])
+    Key("samples", I(), 1_000_000), Key("seed", I(), 1), Key("qmc", Nested(Qmc))])
 SO3Orientation = _spec("SO3Orientation", "methods.so3_orientation: the exact SO(3) law of the "
                        "orientation at band limit L.", [Key("band_limit", I(), required=True)])
 SpatialMethods = _spec("SpatialMethods", "methods of a spatial run (monte_carlo required).", [

@@ -45,6 +45,43 @@ void bind_spatial(py::module_& m) {
       .def_property_readonly(
           "joints", [](const SpatialRunConfig& c) { return c.chain.joints.size(); },
           "Number of joints.")
+      .def_property_readonly(
+          "samples", [](const SpatialRunConfig& c) { return c.monte_carlo.samples; },
+          "methods.monte_carlo.samples.")
+      .def_property_readonly(
+          "seed", [](const SpatialRunConfig& c) { return c.monte_carlo.seed; },
+          "methods.monte_carlo.seed.")
+      .def_property_readonly(
+          "threads", [](const SpatialRunConfig& c) { return c.monte_carlo.threads; },
+          "threads (0: all cores).")
+      .def_property_readonly(
+          "qmc",
+          [](const SpatialRunConfig& c) {
+            return c.monte_carlo.points == SE3SamplingOptions::Points::sobol;
+          },
+          "Whether methods.monte_carlo.qmc asks for scrambled Sobol' points.")
+      .def_property_readonly(
+          "replicates", [](const SpatialRunConfig& c) { return c.monte_carlo.replicates; },
+          "methods.monte_carlo.qmc.replicates.")
+      .def_property_readonly(
+          "gaussian_orders",
+          [](const SpatialRunConfig& c) {
+            std::vector<std::string> out;
+            for (const SE3GaussianOrder o : c.gaussian_orders) out.push_back(to_string(o));
+            return out;
+          },
+          "methods.gaussian.")
+      .def_readonly("so3_band_limit", &SpatialRunConfig::so3_band_limit,
+                    "methods.so3_orientation.band_limit, or None.")
+      .def_readonly("angle_bins", &SpatialRunConfig::angle_bins, "angle_density.bins.")
+      .def_readonly("angle_max", &SpatialRunConfig::angle_max,
+                    "angle_density.max (rad), or None: from the Monte Carlo sample.")
+      .def_readonly("npy", &SpatialRunConfig::npy, "outputs.npy.")
+      .def_readonly("png", &SpatialRunConfig::png, "outputs.png.")
+      .def_readonly("report", &SpatialRunConfig::report, "outputs.report.")
+      .def_property_readonly(
+          "queries", [](const SpatialRunConfig& c) { return c.queries.size(); },
+          "Number of queries.")
       .def("__repr__", [](const SpatialRunConfig& c) {
         return "<kinerr SpatialRunConfig '" + c.name + "', " + c.description + ", " +
                std::to_string(c.chain.joints.size()) + " joints>";

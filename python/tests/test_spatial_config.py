@@ -358,3 +358,33 @@ def test_every_new_class_refuses_bad_keywords(cls):
 
 def test_the_new_classes_are_all_checked():
     assert len(NEW_CLASSES) == 16 and kc.SpatialRun in NEW_CLASSES and kc.Sweep in NEW_CLASSES
+
+
+def test_spatial_defaults_equal_the_readers():
+    """A spatial configuration with every default left out reads as the C++ defaults, and the
+    objects report the same defaults."""
+    run = kc.SpatialRun(**MINIMAL[kc.SpatialRun])
+    run.chain = kc.DHChain(dh=[kc.DHRow(a=1, alpha=0, d=0, theta=0)])
+    c = run.to_spatial_config()
+    mc = run.methods.monte_carlo
+    assert (run.name, c.name) == ("run", "run")
+    assert (mc.samples, mc.seed) == (c.samples, c.seed) == (1_000_000, 1)
+    assert run.threads == c.threads == 0 and not c.qmc
+    assert kc.Qmc().replicates == c.replicates == 16
+    assert kc.AngleDensity().bins == c.angle_bins == 90 and c.angle_max is None
+    assert run.outputs.npy == c.npy and run.outputs.png == c.png and run.outputs.report == c.report
+    assert run.chain.convention == "standard" and c.description == "dh standard"
+    assert run.chain.dh[0].type == "revolute"
+    assert c.gaussian_orders == [] and c.so3_band_limit is None and c.queries == 0
+    given = kc.SpatialRun(**dict(MINIMAL[kc.SpatialRun], chain=run.chain, threads=2,
+                                 methods=kc.SpatialMethods(
+                                     monte_carlo=kc.SpatialMonteCarlo(samples=5000, seed=9,
+                                                                      qmc=kc.Qmc(replicates=4)),
+                                     gaussian=["second", "first"],
+                                     so3_orientation=kc.SO3Orientation(band_limit=12)),
+                                 angle_density=kc.AngleDensity(bins=30, max=45),
+                                 queries=[kc.SpatialQuery(eps=0.1)] * 2))
+    g = given.to_spatial_config()
+    assert (g.samples, g.seed, g.threads, g.qmc, g.replicates) == (5000, 9, 2, True, 4)
+    assert g.gaussian_orders == ["second", "first"] and g.so3_band_limit == 12
+    assert g.angle_bins == 30 and g.angle_max == pytest.approx(math.radians(45)) and g.queries == 2
