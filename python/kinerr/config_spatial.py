@@ -135,7 +135,8 @@ for _path in ("chain.dh[].joint_error", "chain.poe.joint_errors[]", "chain.joint
 SWEEP_SPECS: dict[str, tuple[type, ...]] = {"sweep": (Sweep,), "sweep.picture": (SweepPicture,)}
 # The schema by section of docs/config.md: "planar" (the text before the first "## " heading),
 # then each "## " section by the first `name` of its heading, or its first word in lower case. A
-# new section needs its entry here (the parity test fails without one).
+# new section needs its entry here, or its objects' NAME_SPECS in kinerr.config (the parity
+# test fails without one).
 SCHEMA: dict[str, dict[str, tuple[type, ...]]] = {
     "planar": _PLANAR_SPECS, "sweep": SWEEP_SPECS, "spatial": SPATIAL_SPECS}
 

@@ -170,12 +170,19 @@ def schema_has(specs, path, key):
     return not path and any(p.endswith("." + key) for p in specs)
 
 
+def schema_of(section):
+    """The schema of a section: kinerr.config.SCHEMA[section], or kinerr.config.SECTION_SPECS (the
+    convention a new section's objects follow: SWEEP_SPECS, SPATIAL_SPECS, ...); None if neither."""
+    return kc.SCHEMA.get(section) or getattr(kc, f"{section.upper()}_SPECS", None)
+
+
 def test_every_documented_section_key_has_a_python_spelling(source_dir):
     """Every section of docs/config.md has its schema in kinerr.config.SCHEMA, and every key its
     tables spell (sweep, spatial arms, and any section added later) has a Python spelling."""
     sections = doc_sections(source_dir)
     assert {"planar", "sweep", "spatial"} <= set(sections)
-    missing_sections = sorted(set(sections) - set(kc.SCHEMA))
+    schema = {name: schema_of(name) for name in sections}
+    missing_sections = sorted(name for name, specs in schema.items() if specs is None)
     assert not missing_sections, f"config.md sections with no kinerr.config schema: {missing_sections}"
     for name, text in sections.items():
         if name == "planar":
@@ -183,7 +190,7 @@ def test_every_documented_section_key_has_a_python_spelling(source_dir):
         keys = section_keys(text)
         assert keys, f"section {name}: no key table found"
         missing = sorted(f"{p}.{k}" if p else k for p, k in keys
-                         if not schema_has(kc.SCHEMA[name], p, k))
+                         if not schema_has(schema[name], p, k))
         assert not missing, f"section {name}: documented keys with no kinerr.config spelling: {missing}"
 
 
