@@ -7,9 +7,9 @@ The examples are reduced the same way on both sides so that the test is fast: Mo
 brute-force samples, grid counts, band limits, p-nodes and resolution tolerances are capped
 (reduce()), tool-frame examples lose their joint queries, and the result is written as YAML for
 the CLI. The typed objects are built from the reduced tree with kinerr.config.from_tree. Spatial
-arms (`kinerr run`, reduce_spatial()) and sweeps (`kinerr sweep`, reduce_sweep()) are compared the
-same way: every .npy and sidecar of the spatial run and its report; the sweep's table (.npy),
-sidecar and CSV columns.
+arms (`kinerr run`, reduce_spatial(): one example keeps a Gaussian order) and sweeps (`kinerr
+sweep`, reduce_sweep()) are compared the same way: every .npy and sidecar of the spatial run and
+its report; the sweep's table (.npy), sidecar and CSV columns.
 """
 
 import json
@@ -82,6 +82,8 @@ EXAMPLES = examples_of(SOURCE / "examples", "planar")
 SPATIAL_EXAMPLES = examples_of(SOURCE / "examples", "spatial")
 SWEEP_EXAMPLES = examples_of(SOURCE / "examples", "sweep")
 MAX_SO3_BAND_LIMIT = 16
+# The spatial example whose (first) Gaussian order is compared; it must have one.
+GAUSSIAN_EXAMPLE = "ur5-large.yaml"
 MAX_SWEEP_COUNT = 3
 
 
@@ -101,6 +103,8 @@ def test_every_example_is_covered(source_dir):
     """Every example is planar, spatial or a sweep, and each kind is compared below."""
     assert len(EXAMPLES) >= 9 and len(SPATIAL_EXAMPLES) >= 4 and len(SWEEP_EXAMPLES) >= 1
     every = sorted(p.name for p in (source_dir / "examples").glob("*.yaml"))
+    gaussian = yaml.safe_load((source_dir / "examples" / GAUSSIAN_EXAMPLE).read_text())
+    assert GAUSSIAN_EXAMPLE in SPATIAL_EXAMPLES and gaussian["methods"]["gaussian"]
     assert sorted(EXAMPLES + SPATIAL_EXAMPLES + SWEEP_EXAMPLES) == every
     assert EXAMPLES == examples_of(source_dir / "examples", "planar")
 
@@ -132,13 +136,17 @@ def test_python_objects_equal_cli(example, source_dir, cli, tmp_path):
     assert strip_times(result.report()) == strip_times(cli_report)
 
 
-def reduce_spatial(tree, source_dir):
-    """A spatial example with capped Monte Carlo samples and SO(3) band limit, its first Gaussian
-    order only, the URDF path absolute."""
+def reduce_spatial(tree, source_dir, keep_gaussian):
+    """A spatial example with capped Monte Carlo samples and SO(3) band limit, the URDF path
+    absolute, and its first Gaussian order if `keep_gaussian` (each order costs seconds, its ball
+    integrals, whatever the samples: one example compares them), none otherwise."""
     methods = tree["methods"]
     methods["monte_carlo"]["samples"] = min(methods["monte_carlo"]["samples"], MAX_SAMPLES)
-    if "gaussian" in methods:  # each order costs seconds (its ball integrals), not samples
-        methods["gaussian"] = methods["gaussian"][:1]
+    if "gaussian" in methods:
+        if keep_gaussian:
+            methods["gaussian"] = methods["gaussian"][:1]
+        else:
+            del methods["gaussian"]
     if "so3_orientation" in methods:
         so3 = methods["so3_orientation"]
         so3["band_limit"] = min(so3["band_limit"], MAX_SO3_BAND_LIMIT)
@@ -150,8 +158,8 @@ def reduce_spatial(tree, source_dir):
 
 @pytest.mark.parametrize("example", SPATIAL_EXAMPLES)
 def test_spatial_objects_equal_cli(example, source_dir, cli, tmp_path):
-    tree = reduce_spatial(yaml.safe_load((source_dir / "examples" / example).read_text()),
-                          source_dir)
+    tree = yaml.safe_load((source_dir / "examples" / example).read_text())
+    tree = reduce_spatial(tree, source_dir, keep_gaussian=example == GAUSSIAN_EXAMPLE)
     config_path = tmp_path / example
     config_path.write_text(yaml.safe_dump(tree, sort_keys=False))
     out = tmp_path / "out"
@@ -170,6 +178,7 @@ def test_spatial_objects_equal_cli(example, source_dir, cli, tmp_path):
         assert density.parameters == sidecar["parameters"], stem
     assert len(result.densities) == len(list(out.glob("*.npy")))
     report, cli_report = result.report(), json.loads((out / f"{name}-report.json").read_text())
+    assert ("gaussian" in report) == (example == GAUSSIAN_EXAMPLE)
     report.pop("seconds"), cli_report.pop("seconds")
     assert report == cli_report
 
