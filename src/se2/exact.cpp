@@ -524,7 +524,9 @@ GridDensity SE2ExactDensity::cell_averages(const GridDensity& grid, int points_p
   const auto p = static_cast<std::size_t>(points_per_axis);
   const Eigen::Vector2d centre = canonical_.base.translation();
   const std::vector<double> radii = singular_radii();
-  const auto [inner, outer] = support_radii();
+  // Plain names, not a structured binding: clang 14 cannot capture those in the lambdas below.
+  const std::pair<double, double> support = support_radii();
+  const double inner = support.first, outer = support.second;
   // A cell crosses a circle |x - centre| = R when R lies between its nearest and farthest point.
   auto crosses_a_singular_circle = [&](double xc, double yc) {
     const double hx = 0.5 * ax.step, hy = 0.5 * ay.step;
