@@ -6,7 +6,8 @@ private headers src/LAYER/NAME.hpp). Layers, lowest first: core, circle, so3, se
 Within a layer the modules are ranked by the pipeline stage they implement (STAGES below): a
 module may include modules of lower layers and modules of its own layer with a lower rank, never
 a later stage and never itself through a circle. Files outside include/ and src/ (cli, python,
-tests, bench, tools, fuzz) are the layer above all and may include anything.
+tests, bench, tools, fuzz) are the layer above all and may include anything. A file listed in
+PARTS (split from a module along a seam) counts as part of that module.
 
 Usage: check_layers.py [REPO_ROOT]; prints every violation and exits 1 if there is one.
 """
@@ -20,18 +21,24 @@ LAYERS = ["core", "circle", "so3", "se2", "se3", "app"]
 # densities and queries -> files. A module not listed ranks after the listed ones of its layer,
 # and unlisted modules of one layer must not include each other (the script says so).
 STAGES = {
-    "core": ["errors", "parallel_for", "parallel", "progress", "random", "i_power",
-             "simd_kernels", "quadrature", "sobol", "bessel_fit", "bessel", "provenance", "grid"],
+    "core": ["errors", "parallel_for", "parallel", "progress", "random", "i_power", "sincos",
+             "simd_kernels", "quadrature", "sobol", "bessel_fit", "bessel_kernels", "bessel", "provenance", "grid"],
     "circle": ["angle", "joint_error", "joint_error_families", "line_error"],
     "so3": ["factors", "wigner", "spectrum", "marginals"],
     "se2": ["group", "lie", "link_error_models", "chain", "spectrum", "factors", "link_error",
             "factorize", "tool_frame",
-            "synthesis", "exact", "resolution", "accuracy", "gaussian", "sampling", "queries",
+            "synthesis", "exact", "resolution", "radial_window", "singular_terms", "accuracy", "gaussian", "sampling", "queries", "query_monte_carlo", "query_report",
             "diagnostics"],
     "se3": ["group", "chain", "urdf", "sampling", "gaussian", "queries"],
     "app": ["csv", "sha256", "provenance_json", "io", "output_set", "png_writer", "plot", "limits", "config",
             "spatial", "spatial_config", "spatial_run", "resources", "fourier_setup",
             "cross_check", "run", "sweep"],
+}
+
+# Files that are parts of another module, split from it along a seam: they share its rank and
+# may include its header (and it theirs), since together they are one stage.
+PARTS = {
+    ("app", "plot_canvas"): ("app", "plot"),  # the drawing pieces of plot's figures
 }
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*"([^"]+)"', re.M)
@@ -40,13 +47,13 @@ INCLUDE = re.compile(r'^\s*#\s*include\s*"([^"]+)"', re.M)
 def module_of(path, root):
     rel = path.relative_to(root).as_posix()
     m = re.match(r"(?:include/kinerr|src)/([a-z0-9_]+)/([A-Za-z0-9_]+)\.(?:hpp|cpp)$", rel)
-    return (m.group(1), m.group(2)) if m else None
+    return PARTS.get((m.group(1), m.group(2)), (m.group(1), m.group(2))) if m else None
 
 
 def target_of(name):
     m = re.match(r"(?:kinerr/)?([a-z0-9_]+)/([A-Za-z0-9_]+)\.hpp$", name)
     if m and m.group(1) in LAYERS:
-        return (m.group(1), m.group(2))
+        return PARTS.get((m.group(1), m.group(2)), (m.group(1), m.group(2)))
     return None
 
 

@@ -15,6 +15,7 @@ add_library(kinerr
   core/quadrature.cpp
   core/sobol.cpp
   core/simd_kernels.cpp
+  core/sincos.cpp
   circle/joint_error.cpp
   circle/joint_error_families.cpp
   circle/line_error.cpp
@@ -30,6 +31,8 @@ add_library(kinerr
   se2/spectrum.cpp
   se2/synthesis.cpp
   se2/exact.cpp
+  se2/radial_window.cpp
+  se2/singular_terms.cpp
   se2/accuracy.cpp
   se2/error_control.cpp
   se2/resolution.cpp
@@ -38,6 +41,8 @@ add_library(kinerr
   se2/sampling.cpp
   se2/tool_frame.cpp
   se2/queries.cpp
+  se2/query_monte_carlo.cpp
+  se2/query_report.cpp
   se3/group.cpp
   se3/chain.cpp
   se3/urdf.cpp
@@ -77,6 +82,7 @@ add_library(kinerr_app
   app/fourier_setup.cpp
   app/cross_check.cpp
   app/io.cpp
+  app/plot_canvas.cpp
   app/plot.cpp
   app/sweep.cpp
   app/provenance_json.cpp

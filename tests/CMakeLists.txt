@@ -7,7 +7,8 @@ foreach(source IN LISTS KINERR_TEST_SOURCES)
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE kinerr::app GTest::gtest_main GTest::gmock)
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  # src/: the tests of kinerr's private headers (core/parallel_for.hpp, core/sincos.hpp).
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(${name} PRIVATE
     KINERR_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     KINERR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -12,14 +12,14 @@
 #include <string>
 #include <vector>
 
+#include "kinerr/circle/joint_error.hpp"
 #include "kinerr/core/errors.hpp"
 #include "kinerr/core/grid.hpp"
-#include "kinerr/circle/joint_error.hpp"
 #include "kinerr/core/random.hpp"
-#include "kinerr/se2/group.hpp"
 #include "kinerr/se2/chain.hpp"
-#include "kinerr/se2/sampling.hpp"
 #include "kinerr/se2/factorize.hpp"
+#include "kinerr/se2/group.hpp"
+#include "kinerr/se2/sampling.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -539,28 +539,6 @@ TEST(Sampling, BadInputThrows) {
   SE2Chain broken = paper_chain(0.1);
   broken.links[1].length = -1.0;
   EXPECT_THROW(monte_carlo(broken, grids, {100, 1, 1}), InvalidInput);
-}
-
-TEST(Sampling, FastSinCosMatchesTheCLibrary) {
-  // A few units in the last place of values of magnitude <= 1.
-  constexpr double kTolerance = 4.0 * 0x1.0p-53;
-  double worst = 0.0;
-  const auto check = [&](double t) {
-    double s, c;
-    detail::sincos_small(t, s, c);
-    worst = std::max({worst, std::abs(s - std::sin(t)), std::abs(c - std::cos(t))});
-  };
-  for (int i = -200000; i <= 200000; ++i) check(i * (pi / 200000.0));  // [-pi, pi]
-  for (int k = -64; k <= 64; ++k)  // table boundaries k pi/64 and their neighbours
-    for (double t :
-         {k * pi / 64, std::nextafter(k * pi / 64, 10.0), std::nextafter(k * pi / 64, -10.0)})
-      check(t);
-  for (double t : {1e-300, -1e-300, 0.0, -0.0, 10.0, -37.5, 1234.5678, 99999.9, -99999.9}) check(t);
-  EXPECT_LE(worst, kTolerance);
-  double s, c;
-  detail::sincos_small(1e7, s, c);  // beyond the reduced range: the C library
-  EXPECT_EQ(s, std::sin(1e7));
-  EXPECT_EQ(c, std::cos(1e7));
 }
 
 }  // namespace

@@ -10,17 +10,17 @@
 #include <numbers>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #include "kinerr/app/config.hpp"
+#include "kinerr/circle/joint_error.hpp"
 #include "kinerr/core/errors.hpp"
 #include "kinerr/core/grid.hpp"
-#include "kinerr/circle/joint_error.hpp"
+#include "kinerr/core/parallel.hpp"
+#include "kinerr/se2/factorize.hpp"
 #include "kinerr/se2/queries.hpp"
 #include "kinerr/se2/resolution.hpp"
 #include "kinerr/se2/sampling.hpp"
 #include "kinerr/se2/spectrum.hpp"
-#include "kinerr/se2/factorize.hpp"
 
 namespace kinerr {
 
@@ -64,13 +64,6 @@ struct GridInfo {
   bool position = false;
 };
 
-double corner_radius(const CartesianGridSpec& g) {
-  double r = 0.0;
-  for (double x : {g.x_min, g.x_max})
-    for (double y : {g.y_min, g.y_max}) r = std::max(r, std::hypot(x, y));
-  return r;
-}
-
 std::vector<GridInfo> grid_infos(const RunConfig& c) {
   std::vector<GridInfo> grids;
   auto n = [](std::size_t v) { return static_cast<double>(v); };
@@ -78,13 +71,17 @@ std::vector<GridInfo> grid_infos(const RunConfig& c) {
     grids.push_back(
         {"cartesian", n(c.cartesian->x_count) * n(c.cartesian->y_count),
          std::to_string(c.cartesian->x_count) + " x " + std::to_string(c.cartesian->y_count),
-         corner_radius(*c.cartesian), true});
+         corner_radius(c.cartesian->x_min, c.cartesian->x_max, c.cartesian->y_min,
+                       c.cartesian->y_max),
+         true});
   if (c.full)
     grids.push_back(
         {"full", n(c.full->plane.x_count) * n(c.full->plane.y_count) * n(c.full->theta_count),
          std::to_string(c.full->plane.x_count) + " x " + std::to_string(c.full->plane.y_count) +
              " x " + std::to_string(c.full->theta_count),
-         corner_radius(c.full->plane), false});
+         corner_radius(c.full->plane.x_min, c.full->plane.x_max, c.full->plane.y_min,
+                       c.full->plane.y_max),
+         false});
   if (c.orientation)
     grids.push_back(
         {"orientation", n(c.orientation->count), std::to_string(c.orientation->count), 0.0, false});
@@ -154,8 +151,7 @@ class Estimator {
  public:
   Estimator(const RunConfig& config, const Resolution* chosen, const CostConstants& k)
       : config_(config), chosen_(chosen), k_(k), grids_(grid_infos(config)) {
-    const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
-    estimate_.threads = config.threads > 0 ? config.threads : static_cast<int>(hardware);
+    estimate_.threads = resolve_threads(config.threads);  // the count the run itself will use
     speedup_ = 1.0 + k_.parallel_efficiency * (estimate_.threads - 1);
     factors_ = factorize(config.chain);
     // Monte Carlo draws wrapped-normal joints directly, every other random factor through its

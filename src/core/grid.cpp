@@ -12,7 +12,8 @@ namespace {
 constexpr double two_pi = 2.0 * std::numbers::pi;
 
 void require_same_grid(const GridDensity& a, const GridDensity& b) {
-  bool same = a.kind == b.kind && a.axes.size() == b.axes.size() && a.values.size() == b.values.size();
+  bool same =
+      a.kind == b.kind && a.axes.size() == b.axes.size() && a.values.size() == b.values.size();
   for (std::size_t i = 0; same && i < a.axes.size(); ++i) {
     const Axis &u = a.axes[i], &v = b.axes[i];
     same = u.count == v.count && std::abs(u.start - v.start) <= 1e-12 * (1 + std::abs(u.start)) &&
@@ -25,7 +26,8 @@ void require_same_grid(const GridDensity& a, const GridDensity& b) {
 void Axis::validate() const {
   if (count == 0) throw InvalidInput(name + ".count", "must be at least 1");
   if (!std::isfinite(start)) throw InvalidInput(name + ".start", "must be finite");
-  if (!std::isfinite(step) || !(step > 0.0)) throw InvalidInput(name + ".step", "must be finite and > 0");
+  if (!std::isfinite(step) || !(step > 0.0))
+    throw InvalidInput(name + ".step", "must be finite and > 0");
 }
 
 Provenance Axis::describe() const {
@@ -34,10 +36,14 @@ Provenance Axis::describe() const {
 
 const char* to_string(GridKind kind) {
   switch (kind) {
-    case GridKind::cartesian_xy: return "cartesian_xy";
-    case GridKind::polar_rphi: return "polar_rphi";
-    case GridKind::orientation: return "orientation";
-    case GridKind::cartesian_xytheta: return "cartesian_xytheta";
+    case GridKind::cartesian_xy:
+      return "cartesian_xy";
+    case GridKind::polar_rphi:
+      return "polar_rphi";
+    case GridKind::orientation:
+      return "orientation";
+    case GridKind::cartesian_xytheta:
+      return "cartesian_xytheta";
   }
   return "unknown";
 }
@@ -62,13 +68,16 @@ void GridDensity::allocate() {
 
 double GridDensity::cell_measure(std::size_t flat_index) const {
   switch (kind) {
-    case GridKind::cartesian_xy: return axes[0].step * axes[1].step;
+    case GridKind::cartesian_xy:
+      return axes[0].step * axes[1].step;
     case GridKind::polar_rphi: {
       const double r = axes[0].value(flat_index / axes[1].count);
       return r * axes[0].step * axes[1].step;
     }
-    case GridKind::orientation: return axes[0].step;
-    case GridKind::cartesian_xytheta: return axes[0].step * axes[1].step * axes[2].step;
+    case GridKind::orientation:
+      return axes[0].step;
+    case GridKind::cartesian_xytheta:
+      return axes[0].step * axes[1].step * axes[2].step;
   }
   return 0.0;
 }
@@ -119,6 +128,21 @@ GridDensity make_orientation_grid(std::size_t count) {
   d.axes = {{"theta", "rad", -std::numbers::pi + 0.5 * step, step, count}};
   d.allocate();
   return d;
+}
+
+double corner_radius(double x_lo, double x_hi, double y_lo, double y_hi, double cx, double cy) {
+  double r = 0.0;
+  for (double u : {x_lo, x_hi})
+    for (double v : {y_lo, y_hi}) r = std::max(r, std::hypot(u - cx, v - cy));
+  return r;
+}
+
+double corner_radius(const GridDensity& grid, bool cell_edges, double cx, double cy) {
+  if (grid.axes.size() < 2) throw InvalidInput("grid", "corner_radius needs axes (x, y)");
+  const Axis &x = grid.axes[0], &y = grid.axes[1];
+  const double hx = cell_edges ? 0.5 * x.step : 0.0, hy = cell_edges ? 0.5 * y.step : 0.0;
+  return corner_radius(x.value(0) - hx, x.value(x.count - 1) + hx, y.value(0) - hy,
+                       y.value(y.count - 1) + hy, cx, cy);
 }
 
 double total_mass(const GridDensity& d) {

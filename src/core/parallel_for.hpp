@@ -1,36 +1,31 @@
 #pragma once
-// Internal: a parallel loop over independent indices. Each index is handled by exactly one thread
-// and nothing is reduced across indices, so the results do not depend on the thread count. The
-// first exception thrown by a body is rethrown after the loop.
+// Internal: kinerr's one parallel loop. Each index is handled by exactly one thread and nothing
+// is reduced across indices, so the results do not depend on the thread count. The loop uses at
+// most `threads` threads (the caller's among them): OpenMP's pool in an OpenMP build, std::thread
+// otherwise. The first exception a body throws is rethrown to the caller after the loop; indices
+// not yet started when it was thrown are skipped.
 #include <cstddef>
-#include <exception>
-#include <mutex>
+#include <memory>
+#include <type_traits>
 
 namespace kinerr::detail {
 
+/// The loop behind parallel_for(): calls call(body, i) for each i in [0, count).
+void parallel_for_erased(std::size_t count, int threads, void (*call)(void*, std::size_t),
+                         void* body);
+
+/// Runs body(i) for each i in [0, count) on up to `threads` threads (a resolved count, e.g. from
+/// resolve_threads(); <= 1 runs the loop here, in order).
 template <class Body>
 void parallel_for(std::size_t count, int threads, Body&& body) {
-#ifdef _OPENMP
-  if (threads > 1 && count > 1) {
-    std::exception_ptr failure;
-    std::mutex failure_mutex;
-    const auto n = static_cast<long long>(count);
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-    for (long long i = 0; i < n; ++i) {
-      try {
-        body(static_cast<std::size_t>(i));
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-      }
-    }
-    if (failure) std::rethrow_exception(failure);
+  if (threads <= 1 || count <= 1) {
+    for (std::size_t i = 0; i < count; ++i) body(i);
     return;
   }
-#else
-  (void)threads;
-#endif
-  for (std::size_t i = 0; i < count; ++i) body(i);
+  using Stored = std::remove_reference_t<Body>;
+  parallel_for_erased(
+      count, threads, [](void* b, std::size_t i) { (*static_cast<Stored*>(b))(i); },
+      const_cast<void*>(static_cast<const void*>(std::addressof(body))));
 }
 
 }  // namespace kinerr::detail

@@ -151,6 +151,10 @@ const Provenance& Provenance::operator[](std::size_t index) const {
   return std::get<Array>(value_)[index];
 }
 
+Provenance& Provenance::operator[](std::size_t index) {
+  return const_cast<Provenance&>(std::as_const(*this)[index]);
+}
+
 void Provenance::push_back(Provenance value) {
   if (is_null()) value_ = Array();
   if (!is_array()) wrong_kind("an array");

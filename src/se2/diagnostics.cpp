@@ -52,16 +52,6 @@ double row_sum(const Eigen::MatrixXcd& rows, Eigen::Index k) {
 /// Standard normal CDF.
 double phi(double z) { return 0.5 * std::erfc(-z / std::numbers::sqrt2); }
 
-/// Largest |r| of the cartesian grid's cell corners (axes x, y), about (cx, cy).
-double corner_radius(const GridDensity& g, double cx, double cy) {
-  double r = 0.0;
-  const Axis &x = g.axes[0], &y = g.axes[1];
-  for (double u : {x.value(0) - 0.5 * x.step, x.value(x.count - 1) + 0.5 * x.step})
-    for (double v : {y.value(0) - 0.5 * y.step, y.value(y.count - 1) + 0.5 * y.step})
-      r = std::max(r, std::hypot(u - cx, v - cy));
-  return r;
-}
-
 bool is_position(const std::string& name) {
   return name == "cartesian" || name == "polar" || name == "full";
 }
@@ -193,19 +183,18 @@ std::vector<ResolutionFinding> assess_resolution(const PoseModel& model,
       }
     }
     if (tail > options.mass_tolerance)
-      out.push_back(finding("fourier.band_limit", "orientation_band", FindingSeverity::warning,
-                            "band limit " + std::to_string(M) +
-                                " is too low for the orientation spread: " +
-                                // 2 sum |C_n| bounds the L1 error only while it is below 2
-                                (tail <= 2.0 ? "the dropped harmonics |n| > M carry up to " +
-                                                   fmt(tail) + " of L1"
-                                             : std::string("the dropped harmonics |n| > M do not "
-                                                           "decay (the orientation density is "
-                                                           "not resolved at all)")) +
-                                " (|E e^{i(M+1)theta}| = " +
-                                fmt(std::abs(coefficient[static_cast<std::size_t>(M) + 1])) +
-                                "); raise fourier.band_limit",
-                            tail, options.mass_tolerance));
+      out.push_back(finding(
+          "fourier.band_limit", "orientation_band", FindingSeverity::warning,
+          "band limit " + std::to_string(M) + " is too low for the orientation spread: " +
+              // 2 sum |C_n| bounds the L1 error only while it is below 2
+              (tail <= 2.0 ? "the dropped harmonics |n| > M carry up to " + fmt(tail) + " of L1"
+                           : std::string("the dropped harmonics |n| > M do not "
+                                         "decay (the orientation density is "
+                                         "not resolved at all)")) +
+              " (|E e^{i(M+1)theta}| = " +
+              fmt(std::abs(coefficient[static_cast<std::size_t>(M) + 1])) +
+              "); raise fourier.band_limit",
+          tail, options.mass_tolerance));
     if (const auto it = grids.find("orientation"); it != grids.end()) {
       const Axis& a = it->second.axes[0];
       const double width = a.step * static_cast<double>(a.count);
@@ -299,7 +288,7 @@ std::vector<ResolutionFinding> assess_resolution(const PoseModel& model,
       grid_radius = std::max(grid_radius,
                              std::hypot(r.value(r.count - 1) + 0.5 * r.step, 0.0) + origin.norm());
     } else {
-      grid_radius = std::max(grid_radius, corner_radius(g, origin.x(), origin.y()));
+      grid_radius = std::max(grid_radius, corner_radius(g, true, origin.x(), origin.y()));
     }
   }
 

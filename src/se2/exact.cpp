@@ -5,9 +5,10 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <thread>
 
+#include "core/parallel_for.hpp"
 #include "kinerr/core/errors.hpp"
+#include "kinerr/core/parallel.hpp"
 
 namespace kinerr {
 
@@ -105,41 +106,6 @@ class SE2ExactDensity::JointPdf {
   double inverse_variance_ = 0.0, normalisation_ = 0.0;
 };
 
-namespace {
-
-/// Runs body(i) for i in [0, count) on `threads` threads in contiguous blocks.
-template <class Body>
-void parallel_indices(std::size_t count, int threads, const Body& body) {
-  const auto workers = static_cast<std::size_t>(std::max(1, threads));
-  if (workers == 1 || count < 64) {
-    for (std::size_t i = 0; i < count; ++i) body(i);
-    return;
-  }
-  std::vector<std::thread> pool;
-  const std::size_t block = (count + workers - 1) / workers;
-  try {
-    for (std::size_t w = 0; w < workers; ++w) {
-      const std::size_t lo = w * block, hi = std::min(count, lo + block);
-      if (lo >= hi) break;
-      pool.emplace_back([&body, lo, hi] {
-        for (std::size_t i = lo; i < hi; ++i) body(i);
-      });
-    }
-  } catch (const std::system_error&) {
-    // Fewer threads than asked: the remaining blocks run here.
-    for (std::size_t w = pool.size(); w < workers; ++w)
-      for (std::size_t i = w * block; i < std::min(count, (w + 1) * block); ++i) body(i);
-  }
-  for (auto& t : pool) t.join();
-}
-
-int resolve_thread_count(int threads) {
-  if (threads > 0) return threads;
-  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-}
-
-}  // namespace
-
 // ---------------------------------------------------------------------------------------------
 double CanonicalChain::reach() const {
   double sum = 0.0;
@@ -155,7 +121,7 @@ std::size_t CanonicalChain::position_joints() const {
 
 Provenance CanonicalChain::describe() const {
   Provenance j{{"base", {base.x(), base.y(), base.theta()}},
-                   {"final_rotation_rad", final_rotation}};
+               {"final_rotation_rad", final_rotation}};
   j["joints"] = Provenance::array();
   for (const auto& joint : joints)
     j["joints"].push_back({{"nominal_rad", joint.nominal},
@@ -486,12 +452,12 @@ GridDensity SE2ExactDensity::on_grid(const GridDensity& grid) const {
   GridDensity out = grid;
   out.allocate();
   for (const auto& axis : out.axes) axis.validate();
-  const int threads = resolve_thread_count(options_.threads);
+  const int threads = resolve_threads(options_.threads);
   switch (grid.kind) {
     case GridKind::cartesian_xy: {
       if (out.axes.size() != 2) throw InvalidInput("grid", "a cartesian_xy grid needs axes (x, y)");
       const Axis &ax = out.axes[0], &ay = out.axes[1];
-      parallel_indices(out.size(), threads, [&](std::size_t i) {
+      detail::parallel_for(out.size(), threads, [&](std::size_t i) {
         out.values[i] = position(ax.value(i / ay.count), ay.value(i % ay.count));
       });
       break;
@@ -500,7 +466,7 @@ GridDensity SE2ExactDensity::on_grid(const GridDensity& grid) const {
       if (out.axes.size() != 2) throw InvalidInput("grid", "a polar_rphi grid needs axes (r, phi)");
       const Axis &ar = out.axes[0], &ap = out.axes[1];
       if (ar.value(0) < 0.0) throw InvalidInput("grid.r.start", "must be >= 0");
-      parallel_indices(out.size(), threads, [&](std::size_t i) {
+      detail::parallel_for(out.size(), threads, [&](std::size_t i) {
         const double r = ar.value(i / ap.count), phi = ap.value(i % ap.count);
         out.values[i] = position(r * std::cos(phi), r * std::sin(phi));
       });
@@ -517,7 +483,7 @@ GridDensity SE2ExactDensity::on_grid(const GridDensity& grid) const {
         throw InvalidInput("grid", "a cartesian_xytheta grid needs axes (x, y, theta)");
       if (!full_available_) full(0.0, 0.0, 0.0);  // throws the explanation
       const Axis &ax = out.axes[0], &ay = out.axes[1], &at = out.axes[2];
-      parallel_indices(out.size(), threads, [&](std::size_t i) {
+      detail::parallel_for(out.size(), threads, [&](std::size_t i) {
         const std::size_t l = i % at.count, xy = i / at.count;
         out.values[i] = full(ax.value(xy / ay.count), ay.value(xy % ay.count), at.value(l));
       });

@@ -1,8 +1,8 @@
 #include "kinerr/se2/queries.hpp"
 
-#include <boost/math/special_functions/erf.hpp>
 #include <algorithm>
 #include <atomic>
+#include <boost/math/special_functions/erf.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -11,15 +11,16 @@
 #include <mutex>
 #include <numbers>
 #include <sstream>
-#include <thread>
 
+#include "core/parallel_for.hpp"
 #include "kinerr/core/bessel.hpp"
 #include "kinerr/core/errors.hpp"
+#include "kinerr/core/parallel.hpp"
 #include "kinerr/core/random.hpp"
+#include "kinerr/se2/factorize.hpp"
 #include "kinerr/se2/link_error.hpp"
 #include "kinerr/se2/synthesis.hpp"
 #include "kinerr/se2/tool_frame.hpp"
-#include "kinerr/se2/factorize.hpp"
 
 namespace kinerr {
 
@@ -28,45 +29,13 @@ namespace {
 using cd = std::complex<double>;
 using Clock = std::chrono::steady_clock;
 constexpr double pi = std::numbers::pi;
+/// Series terms computed per parallel step of the joint-query sum. Fixed (it was twice the
+/// hardware threads, 4 on the 2-core reference machine): the sum stops at a batch boundary, so a
+/// batch that followed the thread count made the answers depend on it.
+constexpr int kSeriesBatch = 4;
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-int worker_count() { return std::max(1, static_cast<int>(std::thread::hardware_concurrency())); }
-
-/// Runs task(i) for i in [0, count) on up to worker_count() threads; each i on one thread.
-template <class Task>
-void parallel_indices(std::size_t count, const Task& task) {
-  const std::size_t threads =
-      std::min<std::size_t>(count, static_cast<std::size_t>(worker_count()));
-  if (threads <= 1) {
-    for (std::size_t i = 0; i < count; ++i) task(i);
-    return;
-  }
-  std::mutex mutex;
-  std::exception_ptr error;
-  std::size_t next = 0;
-  std::vector<std::thread> pool;
-  for (std::size_t t = 0; t < threads; ++t)
-    pool.emplace_back([&] {
-      for (;;) {
-        std::size_t i;
-        {
-          std::lock_guard<std::mutex> lock(mutex);
-          if (next >= count || error) return;
-          i = next++;
-        }
-        try {
-          task(i);
-        } catch (...) {
-          std::lock_guard<std::mutex> lock(mutex);
-          if (!error) error = std::current_exception();
-        }
-      }
-    });
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
 }
 
 /// J_1(x)/x, J_2(x)/x, J_3(x)/x with their limits at x = 0.
@@ -379,15 +348,16 @@ QueryAnswers answer_queries(const SE2SpectrumPlan& plan, const PoseModel& model,
     // Frequency 0 alone first: it fills the plan's and factors' caches before threads share them.
     add_term(0, psi(0));
     int used = 1;
-    const int batch = 2 * worker_count();
+    // A fixed batch: where the series stops must not depend on the thread count.
+    constexpr int batch = kSeriesBatch;
     while (used <= max_j) {
       bool done = used >= 8;
       for (int qn : quiet) done = done && qn >= 8;
       if (done) break;
       const int count = std::min(batch, max_j - used + 1);
       std::vector<std::vector<cd>> values(static_cast<std::size_t>(count));
-      parallel_indices(static_cast<std::size_t>(count),
-                       [&](std::size_t i) { values[i] = psi(used + static_cast<int>(i)); });
+      detail::parallel_for(static_cast<std::size_t>(count), plan.threads(),
+                           [&](std::size_t i) { values[i] = psi(used + static_cast<int>(i)); });
       for (int i = 0; i < count; ++i) add_term(used + i, values[static_cast<std::size_t>(i)]);
       used += count;
     }
@@ -427,7 +397,7 @@ QueryAnswers answer_queries(const SE2SpectrumPlan& plan, const PoseModel& model,
     };
     const double h = a.hdr_grid.axes[0].step;
     const double g = 0.5 / std::sqrt(3.0);  // 2-point Gauss offsets +-h/(2 sqrt 3)
-    parallel_indices(n, [&](std::size_t i) {
+    detail::parallel_for(n, plan.threads(), [&](std::size_t i) {
       for (std::size_t j = 0; j < n; ++j) {
         const double x = a.hdr_grid.axes[0].value(i), y = a.hdr_grid.axes[1].value(j);
         double sum = 0.0;
@@ -495,8 +465,9 @@ void model_densities(const SE2SpectrumPlan& plan, const PoseModel& model,
       const auto& local_points = point_set.second;
       GridDensity d = grids.at(name);
       d.allocate();
-      parallel_indices(local_points.size(),
-                       [&](std::size_t i) { d.values[i] = density(local_points[i].x(), local_points[i].y()); });
+      detail::parallel_for(local_points.size(), plan.threads(), [&](std::size_t i) {
+        d.values[i] = density(local_points[i].x(), local_points[i].y());
+      });
       d.method = "fourier";
       d.sampling = "point values";
       d.parameters["frame"] = model.tool_frame ? "tool" : "base";
@@ -568,413 +539,6 @@ std::vector<std::pair<double, double>> nominal_arm(const SE2Chain& chain) {
   const SE2 tool = g * chain.tool;
   if (chain.tool.x() != 0.0 || chain.tool.y() != 0.0) points.emplace_back(tool.x(), tool.y());
   return points;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Monte Carlo
-
-namespace {
-
-/// Sums of one block of draws.
-/// The moment sums of one batch of draws: the moments' standard errors come from the spread of
-/// the batch values.
-struct MomentSums {
-  std::uint64_t draws = 0;
-  double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0, s_one_minus_cos = 0, s_sin = 0;
-};
-
-/// Draws per batch of the moments' standard errors: 16 batches per block, so that a run of one
-/// or two blocks still has enough batches for their spread to estimate the error (with batches
-/// of whole blocks, 10^5 draws gave two batches and standard errors ~100x too small).
-inline constexpr std::uint64_t kMomentBatchSize = kMonteCarloBlockSize / 16;
-
-struct BlockSums {
-  std::uint64_t draws = 0;
-  std::vector<std::uint64_t> disc, joint, radii;
-  std::uint64_t in_disc = 0;
-  double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;  // z = x - x0 (world), within R
-  double s_one_minus_cos = 0, s_sin = 0;
-  std::vector<MomentSums> batches;
-};
-
-}  // namespace
-
-QueryMonteCarlo monte_carlo_queries(std::span<const SE2FactorPtr> factors, const QuerySpec& spec,
-                                    const QueryAnswers& answers, const MonteCarloOptions& options) {
-  if (options.samples == 0) throw InvalidInput("monte_carlo.samples", "must be at least 1");
-  const auto start = Clock::now();
-  const std::uint64_t block = kMonteCarloBlockSize;
-  const std::uint64_t blocks = (options.samples + block - 1) / block;
-  const Eigen::Vector2d x0 = spec.target.translation();
-  const double theta0 = spec.target.theta();
-  const SE2 inverse = answers.frame.inverse();
-  const std::size_t n = answers.hdr_grid.axes.size() == 2 ? answers.hdr_grid.axes[0].count : 0;
-  const double hdr_lo =
-      n ? answers.hdr_grid.axes[0].start - 0.5 * answers.hdr_grid.axes[0].step : 0.0;
-  const double hdr_step = n ? answers.hdr_grid.axes[0].step : 1.0;
-
-  std::vector<BlockSums> sums(blocks);
-  std::vector<char> fixed_factor(factors.size());
-  std::vector<SE2> fixed_pose(factors.size());
-  std::vector<double> fixed_cos(factors.size()), fixed_sin(factors.size());
-  for (std::size_t k = 0; k < factors.size(); ++k) {
-    fixed_factor[k] = factors[k]->deterministic();
-    fixed_pose[k] = factors[k]->nominal();
-    fixed_cos[k] = std::cos(fixed_pose[k].theta());
-    fixed_sin[k] = std::sin(fixed_pose[k].theta());
-  }
-  std::mutex hist_mutex;
-  std::vector<std::uint64_t> histogram(n * n, 0);
-  std::vector<double> eps2;
-  for (double e : spec.eps) eps2.push_back(e * e);
-  std::vector<double> radii2;
-  for (const auto& r : answers.radii) radii2.push_back(r.radius * r.radius);
-
-  const std::size_t threads = std::min<std::size_t>(
-      blocks, static_cast<std::size_t>(options.threads > 0 ? options.threads : worker_count()));
-  std::atomic<std::uint64_t> next{0};
-  auto worker = [&] {
-    std::vector<std::uint64_t> local_histogram(n * n, 0);
-    for (;;) {
-      const std::uint64_t b = next++;
-      if (b >= blocks) break;
-      BlockSums s;
-      s.disc.assign(spec.eps.size(), 0);
-      s.joint.assign(spec.eps.size() * spec.delta.size(), 0);
-      s.radii.assign(radii2.size(), 0);
-      Rng rng = Rng::stream(options.seed, b);
-      const std::uint64_t draws = std::min(block, options.samples - b * block);
-      s.draws = draws;
-      s.batches.resize((draws + kMomentBatchSize - 1) / kMomentBatchSize);
-      for (std::uint64_t i = 0; i < draws; ++i) {
-        // The running product as position, rotation (cos, sin) and angle: one sincos per
-        // random rotation, none for the fixed factors (precomputed).
-        double px = 0.0, py = 0.0, c = 1.0, sn = 0.0, angle = 0.0;
-        for (std::size_t k = 0; k < factors.size(); ++k) {
-          const bool fixed = fixed_factor[k];
-          const SE2 h = fixed ? fixed_pose[k] : factors[k]->sample(rng);
-          px += c * h.x() - sn * h.y();
-          py += sn * h.x() + c * h.y();
-          if (h.theta() != 0.0) {
-            const double hc = fixed ? fixed_cos[k] : std::cos(h.theta()),
-                         hs = fixed ? fixed_sin[k] : std::sin(h.theta());
-            const double nc = c * hc - sn * hs;
-            sn = sn * hc + c * hs;
-            c = nc;
-            angle += h.theta();
-          }
-        }
-        const SE2 g(px, py, angle);
-        const double zx = g.x() - x0.x(), zy = g.y() - x0.y();
-        const double d2 = zx * zx + zy * zy;
-        const Eigen::Vector2d local = inverse.act(g.translation());
-        const double dt = wrap_angle(g.theta() - theta0);
-        for (std::size_t e = 0; e < eps2.size(); ++e) {
-          if (d2 < eps2[e]) {
-            ++s.disc[e];
-            for (std::size_t d = 0; d < spec.delta.size(); ++d)
-              if (std::abs(dt) < spec.delta[d]) ++s.joint[e * spec.delta.size() + d];
-          }
-        }
-        for (std::size_t r = 0; r < radii2.size(); ++r) s.radii[r] += d2 < radii2[r];
-        {
-          ++s.in_disc;
-          s.sx += zx;
-          s.sy += zy;
-          s.sxx += zx * zx;
-          s.sxy += zx * zy;
-          s.syy += zy * zy;
-        }
-        const double half = std::sin(0.5 * dt);
-        s.s_one_minus_cos += 2.0 * half * half;
-        s.s_sin += std::sin(dt);
-        MomentSums& m = s.batches[i / kMomentBatchSize];
-        ++m.draws;
-        m.sx += zx;
-        m.sy += zy;
-        m.sxx += zx * zx;
-        m.sxy += zx * zy;
-        m.syy += zy * zy;
-        m.s_one_minus_cos += 2.0 * half * half;
-        m.s_sin += std::sin(dt);
-        if (n) {
-          const Eigen::Vector2d u = local - answers.hdr_origin;
-          const double fi = (u.x() - hdr_lo) / hdr_step, fj = (u.y() - hdr_lo) / hdr_step;
-          if (fi >= 0.0 && fj >= 0.0 && fi < static_cast<double>(n) && fj < static_cast<double>(n))
-            ++local_histogram[static_cast<std::size_t>(fi) * n + static_cast<std::size_t>(fj)];
-        }
-      }
-      sums[b] = std::move(s);
-    }
-    std::lock_guard<std::mutex> lock(hist_mutex);
-    for (std::size_t i = 0; i < local_histogram.size(); ++i) histogram[i] += local_histogram[i];
-  };
-  std::vector<std::thread> pool;
-  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-
-  // Combine in block order.
-  QueryMonteCarlo mc;
-  mc.samples = options.samples;
-  mc.seed = options.seed;
-  const double total = static_cast<double>(options.samples);
-  auto binomial = [&](std::uint64_t count) {
-    const double p = static_cast<double>(count) / total;
-    return Estimate{p, std::sqrt(std::max(p * (1.0 - p), 1.0 / total) / total)};
-  };
-  std::vector<std::uint64_t> disc(spec.eps.size(), 0),
-      joint(spec.eps.size() * spec.delta.size(), 0), radii(radii2.size(), 0);
-  std::uint64_t in_disc = 0;
-  double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0, somc = 0, ssin = 0;
-  for (const auto& s : sums) {
-    for (std::size_t i = 0; i < disc.size(); ++i) disc[i] += s.disc[i];
-    for (std::size_t i = 0; i < joint.size(); ++i) joint[i] += s.joint[i];
-    for (std::size_t i = 0; i < radii.size(); ++i) radii[i] += s.radii[i];
-    in_disc += s.in_disc;
-    sx += s.sx, sy += s.sy, sxx += s.sxx, sxy += s.sxy, syy += s.syy;
-    somc += s.s_one_minus_cos, ssin += s.s_sin;
-  }
-  for (auto c : disc) mc.disc.push_back(binomial(c));
-  for (auto c : joint) mc.joint.push_back(binomial(c));
-  for (auto c : radii) mc.radii.push_back(binomial(c));
-
-  // Moments: values from all draws, standard errors from the spread of the block values.
-  struct Stat {
-    double mx, my, cxx, cxy, cyy, omc, sn;
-  };
-  auto stat_of = [&](double n_in, double ax, double ay, double axx, double axy, double ayy,
-                     double n_all, double omc, double sn) {
-    const double mx = ax / n_in, my = ay / n_in;
-    return Stat{
-        x0.x() + mx, x0.y() + my, axx / n_in - mx * mx, axy / n_in - mx * my, ayy / n_in - my * my,
-        omc / n_all, sn / n_all};
-  };
-  const Stat all = stat_of(static_cast<double>(std::max<std::uint64_t>(in_disc, 1)), sx, sy, sxx,
-                           sxy, syy, total, somc, ssin);
-  std::vector<Stat> per_block;
-  for (const auto& s : sums)
-    for (const MomentSums& m : s.batches)
-      if (m.draws > 1)
-        per_block.push_back(stat_of(static_cast<double>(m.draws), m.sx, m.sy, m.sxx, m.sxy,
-                                    m.syy, static_cast<double>(m.draws), m.s_one_minus_cos,
-                                    m.s_sin));
-  auto batch_error = [&](double Stat::*member) {
-    const double b = static_cast<double>(per_block.size());
-    if (b < 2) return 0.0;
-    double mean = 0.0, var = 0.0;
-    for (const auto& s : per_block) mean += s.*member;
-    mean /= b;
-    for (const auto& s : per_block) var += (s.*member - mean) * (s.*member - mean);
-    return std::sqrt(var / (b - 1.0) / b);
-  };
-  mc.mean_x = {all.mx, batch_error(&Stat::mx)};
-  mc.mean_y = {all.my, batch_error(&Stat::my)};
-  mc.cov_xx = {all.cxx, batch_error(&Stat::cxx)};
-  mc.cov_xy = {all.cxy, batch_error(&Stat::cxy)};
-  mc.cov_yy = {all.cyy, batch_error(&Stat::cyy)};
-  mc.orientation_one_minus_cos = {all.omc, batch_error(&Stat::omc)};
-  mc.orientation_sin = {all.sn, batch_error(&Stat::sn)};
-
-  // HDR: the Monte Carlo mass of the cells the Fourier method put in each region.
-  if (n) {
-    std::vector<std::size_t> order(n * n);
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
-      return answers.hdr_grid.values[x] > answers.hdr_grid.values[y];
-    });
-    for (const auto& h : answers.hdr) {
-      std::uint64_t count = 0;
-      for (std::size_t c = 0; c < h.cells; ++c) count += histogram[order[c]];
-      mc.hdr.push_back(binomial(count));
-      mc.hdr_fourier_mass.push_back({h.mass, 0.0});
-    }
-  }
-  mc.seconds = seconds_since(start);
-  return mc;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Reports
-
-double ReportUnits::rad_to_angle() const { return angle == "deg" ? 180.0 / pi : 1.0; }
-
-std::vector<QueryComparison> compare_queries(const QuerySpec& spec, const QueryAnswers& a,
-                                             const QueryMonteCarlo& mc) {
-  std::vector<QueryComparison> out;
-  auto add = [&](std::string name, double f, const Estimate& e) {
-    const double se = std::max(e.standard_error, 1e-300);
-    out.push_back({std::move(name), f, e.value, e.standard_error, (f - e.value) / se});
-  };
-  auto num = [](double v) {
-    std::ostringstream s;
-    s << std::setprecision(6) << v;
-    return s.str();
-  };
-  for (std::size_t i = 0; i < a.disc.size() && i < mc.disc.size(); ++i)
-    add("P(|x - x0| < " + num(a.disc[i].eps) + ")", a.disc[i].probability, mc.disc[i]);
-  for (std::size_t i = 0; i < a.joint.size() && i < mc.joint.size(); ++i)
-    add("P(|x - x0| < " + num(a.joint[i].eps) + ", |theta - theta0| < " + num(a.joint[i].delta) +
-            " rad)",
-        a.joint[i].probability, mc.joint[i]);
-  for (std::size_t i = 0; i < a.radii.size() && i < mc.radii.size(); ++i)
-    add("P(|x - x0| < r_" + num(a.radii[i].probability) + " = " + num(a.radii[i].radius) + ")",
-        a.radii[i].probability, mc.radii[i]);
-  for (std::size_t i = 0; i < a.hdr.size() && i < mc.hdr.size(); ++i)
-    add("mass of HDR_" + num(a.hdr[i].probability) + " cells", a.hdr[i].mass, mc.hdr[i]);
-  if (spec.moments) {
-    add("mean x", a.moments.mean.x(), mc.mean_x);
-    add("mean y", a.moments.mean.y(), mc.mean_y);
-    add("cov xx", a.moments.covariance(0, 0), mc.cov_xx);
-    add("cov xy", a.moments.covariance(0, 1), mc.cov_xy);
-    add("cov yy", a.moments.covariance(1, 1), mc.cov_yy);
-    add("E[1 - cos(theta - theta0)]", 1.0 - a.moments.orientation.real(),
-        mc.orientation_one_minus_cos);
-    add("E[sin(theta - theta0)]", a.moments.orientation.imag(), mc.orientation_sin);
-  }
-  return out;
-}
-
-Provenance describe_queries(const QuerySpec& spec, const QueryAnswers& a,
-                               const QueryMonteCarlo* mc, const ReportUnits& units) {
-  const double ang = units.rad_to_angle();
-  Provenance j;
-  j["units"] = {{"length", units.length}, {"angle", units.angle}};
-  j["target"] = {
-      {"x", spec.target.x()}, {"y", spec.target.y()}, {"theta", spec.target.theta() * ang}};
-  j["frame"] = {{"x", a.frame.x()}, {"y", a.frame.y()}, {"theta", a.frame.theta() * ang}};
-  j["seconds"] = a.seconds;
-  auto attach = [&](Provenance& entry, double fourier, const Estimate& e) {
-    entry["monte_carlo"] = e.value;
-    entry["standard_error"] = e.standard_error;
-    entry["z"] = (fourier - e.value) / std::max(e.standard_error, 1e-300);
-  };
-  for (std::size_t i = 0; i < a.disc.size(); ++i) {
-    Provenance e{{"eps", a.disc[i].eps}, {"probability", a.disc[i].probability}};
-    if (mc) attach(e, a.disc[i].probability, mc->disc[i]);
-    j["disc"].push_back(e);
-  }
-  for (std::size_t i = 0; i < a.joint.size(); ++i) {
-    Provenance e{{"eps", a.joint[i].eps},
-                     {"delta", a.joint[i].delta * ang},
-                     {"probability", a.joint[i].probability},
-                     {"period", a.joint[i].period * ang},
-                     {"frequencies", a.joint[i].frequencies},
-                     {"truncation_estimate", a.joint[i].truncation}};
-    if (mc) attach(e, a.joint[i].probability, mc->joint[i]);
-    j["joint"].push_back(e);
-  }
-  for (std::size_t i = 0; i < a.radii.size(); ++i) {
-    Provenance e{{"probability", a.radii[i].probability}, {"radius", a.radii[i].radius}};
-    if (mc) {
-      e["monte_carlo_probability_within"] = mc->radii[i].value;
-      e["standard_error"] = mc->radii[i].standard_error;
-      e["z"] = (a.radii[i].probability - mc->radii[i].value) /
-               std::max(mc->radii[i].standard_error, 1e-300);
-    }
-    j["radii"].push_back(e);
-  }
-  for (std::size_t i = 0; i < a.hdr.size(); ++i) {
-    Provenance e{{"probability", a.hdr[i].probability},
-                     {"level", a.hdr[i].level},
-                     {"area", a.hdr[i].area},
-                     {"cells", a.hdr[i].cells},
-                     {"fourier_mass_of_cells", a.hdr[i].mass}};
-    if (mc) {
-      e["monte_carlo_mass_of_cells"] = mc->hdr[i].value;
-      e["standard_error"] = mc->hdr[i].standard_error;
-      e["z"] = (a.hdr[i].mass - mc->hdr[i].value) / std::max(mc->hdr[i].standard_error, 1e-300);
-    }
-    j["hdr"].push_back(e);
-  }
-  if (spec.moments) {
-    const auto& m = a.moments;
-    const double circular_mean = spec.target.theta() + std::arg(m.orientation);
-    Provenance e{
-        {"support_radius", m.radius},
-        {"mean", {m.mean.x(), m.mean.y()}},
-        {"covariance",
-         {{m.covariance(0, 0), m.covariance(0, 1)}, {m.covariance(1, 0), m.covariance(1, 1)}}},
-        {"orientation_circular_mean", wrap_angle(circular_mean) * ang},
-        {"orientation_circular_stddev", std::sqrt(-2.0 * std::log(std::abs(m.orientation))) * ang}};
-    if (mc) {
-      e["monte_carlo"] = {
-          {"mean", {mc->mean_x.value, mc->mean_y.value}},
-          {"covariance",
-           {{mc->cov_xx.value, mc->cov_xy.value}, {mc->cov_xy.value, mc->cov_yy.value}}},
-          {"orientation_circular_mean",
-           wrap_angle(spec.target.theta() + std::atan2(mc->orientation_sin.value,
-                                                       1.0 - mc->orientation_one_minus_cos.value)) *
-               ang}};
-    }
-    j["moments"] = e;
-  }
-  if (mc) {
-    j["monte_carlo"] = {{"samples", mc->samples}, {"seed", mc->seed}, {"seconds", mc->seconds}};
-    double worst = 0.0;
-    for (const auto& c : compare_queries(spec, a, *mc)) worst = std::max(worst, std::abs(c.z));
-    j["largest_abs_z"] = worst;
-  }
-  return j;
-}
-
-std::string format_queries(const QuerySpec& spec, const QueryAnswers& a, const QueryMonteCarlo* mc,
-                           const ReportUnits& units) {
-  const double ang = units.rad_to_angle();
-  const std::string& lu = units.length;
-  std::ostringstream out;
-  out << std::setprecision(5);
-  out << "  queries about x0 = (" << spec.target.x() << ", " << spec.target.y() << ") " << lu
-      << ", theta0 = " << spec.target.theta() * ang << " " << units.angle
-      << (mc ? "   [Monte Carlo +- SE, z]" : "") << "\n";
-  auto mc_text = [&](double f, const Estimate& e) {
-    std::ostringstream s;
-    s << std::setprecision(5) << "   MC " << e.value << " +- " << std::setprecision(2)
-      << e.standard_error << "  z " << std::fixed << std::setprecision(1)
-      << (f - e.value) / std::max(e.standard_error, 1e-300);
-    return s.str();
-  };
-  for (std::size_t i = 0; i < a.disc.size(); ++i)
-    out << "    P(|x - x0| < " << a.disc[i].eps << " " << lu << ") = " << a.disc[i].probability
-        << (mc ? mc_text(a.disc[i].probability, mc->disc[i]) : "") << "\n";
-  for (std::size_t i = 0; i < a.joint.size(); ++i)
-    out << "    P(|x - x0| < " << a.joint[i].eps << " " << lu << ", |theta - theta0| < "
-        << a.joint[i].delta * ang << " " << units.angle << ") = " << a.joint[i].probability
-        << (mc ? mc_text(a.joint[i].probability, mc->joint[i]) : "") << "\n";
-  for (std::size_t i = 0; i < a.radii.size(); ++i)
-    out << "    radius holding " << a.radii[i].probability * 100 << " %: " << a.radii[i].radius
-        << " " << lu << (mc ? mc_text(a.radii[i].probability, mc->radii[i]) : "") << "\n";
-  for (std::size_t i = 0; i < a.hdr.size(); ++i)
-    out << "    highest-density region " << a.hdr[i].probability * 100 << " %: area "
-        << a.hdr[i].area << " " << lu << "^2, level " << a.hdr[i].level << " /" << lu << "^2"
-        << (mc ? mc_text(a.hdr[i].mass, mc->hdr[i]) : "") << "\n";
-  if (spec.moments) {
-    const auto& m = a.moments;
-    out << "    mean (" << m.mean.x() << ", " << m.mean.y() << ") " << lu << ", std ("
-        << std::sqrt(m.covariance(0, 0)) << ", " << std::sqrt(m.covariance(1, 1)) << ") " << lu
-        << ", corr " << m.covariance(0, 1) / std::sqrt(m.covariance(0, 0) * m.covariance(1, 1))
-        << "; orientation mean " << wrap_angle(spec.target.theta() + std::arg(m.orientation)) * ang
-        << " " << units.angle << ", circular std "
-        << std::sqrt(-2.0 * std::log(std::abs(m.orientation))) * ang << " " << units.angle << "\n";
-    if (mc)
-      out << "      MC mean (" << mc->mean_x.value << ", " << mc->mean_y.value << "), std ("
-          << std::sqrt(mc->cov_xx.value) << ", " << std::sqrt(mc->cov_yy.value) << ")\n";
-  }
-  if (mc) {
-    double worst = 0.0;
-    for (const auto& c : compare_queries(spec, a, *mc)) worst = std::max(worst, std::abs(c.z));
-    out << "    Monte Carlo: " << mc->samples << " samples (seed " << mc->seed << "), largest |z| "
-        << std::fixed << std::setprecision(2) << worst << "\n";
-  }
-  return out.str();
-}
-
-double family_wise_z_limit(std::size_t count, double alpha) {
-  if (count == 0) throw InvalidInput("count", "must be at least 1");
-  if (!(alpha > 0.0 && alpha < 1.0)) throw InvalidInput("alpha", "must lie in (0, 1)");
-  // Per-comparison rate 1 - (1 - alpha)^(1/n), computed without cancellation.
-  const double each = -std::expm1(std::log1p(-alpha) / static_cast<double>(count));
-  return std::sqrt(2.0) * boost::math::erfc_inv(each);
 }
 
 }  // namespace kinerr

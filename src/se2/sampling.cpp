@@ -4,16 +4,16 @@
 #include <atomic>
 #include <cmath>
 #include <condition_variable>
-#include <exception>
 #include <limits>
 #include <mutex>
 #include <numbers>
 #include <sstream>
 #include <string>
-#include <system_error>
-#include <thread>
 
+#include "core/parallel_for.hpp"
+#include "core/sincos.hpp"
 #include "kinerr/core/errors.hpp"
+#include "kinerr/core/parallel.hpp"
 #include "kinerr/se2/factorize.hpp"
 
 namespace kinerr {
@@ -29,65 +29,9 @@ struct Frame {
   double x = 0.0, y = 0.0, c = 1.0, s = 0.0;
 };
 
-/// sin and cos of k pi/32, k = 0..63, built from k pi/32 <= pi/2 by exact symmetries so that
-/// every entry is within an ulp or so of the true value.
-struct SinCosTable {
-  double sine[64], cosine[64];
-  SinCosTable() {
-    for (int k = 0; k < 64; ++k) {
-      const int j = k % 16;
-      const double s = std::sin(j * (pi / 32)), c = std::cos(j * (pi / 32));
-      switch (k / 16) {  // rotate (c, s) by quarter turns
-        case 0:
-          sine[k] = s, cosine[k] = c;
-          break;
-        case 1:
-          sine[k] = c, cosine[k] = -s;
-          break;
-        case 2:
-          sine[k] = -s, cosine[k] = -c;
-          break;
-        default:
-          sine[k] = -c, cosine[k] = s;
-          break;
-      }
-    }
-  }
-};
-const SinCosTable sincos_table;  // constant-initialised before main; used only at run time
-
-/// sin t, cos t for the angles of SE(2) elements, without branches on the angle: t = k pi/32 + d
-/// with |d| <= pi/64, sin/cos of d by Taylor series (first omitted terms below 1e-19), combined
-/// with the tabulated sin/cos of k pi/32. Falls back to the C library for |t| > 1e5.
-inline void sincos_fast(double t, double& sine, double& cosine) {
-  constexpr double kReducedRange = 1e5;
-  if (!(std::abs(t) <= kReducedRange)) [[unlikely]] {
-    sine = std::sin(t);
-    cosine = std::cos(t);
-    return;
-  }
-  // Cody-Waite reduction with pi/32 split in three parts, the first two with 33 significant bits,
-  // so that k * part is exact for |k| < 2^20 (|t| <= 1e5 gives |k| <= 1.02e6 < 2^20).
-  constexpr double kPart1 = 1.5707963267341256e+00 / 16;
-  constexpr double kPart2 = 6.077100506303966e-11 / 16;
-  constexpr double kPart3 = 2.0222662487959506e-21 / 16;
-  const double u = t * (32.0 / pi);
-  const long k = static_cast<long>(u + (u >= 0.0 ? 0.5 : -0.5));
-  const double kd = static_cast<double>(k);
-  const double d = ((t - kd * kPart1) - kd * kPart2) - kd * kPart3;
-  const double d2 = d * d;
-  const double sd =
-      d + d * d2 * (-1.0 / 6 + d2 * (1.0 / 120 + d2 * (-1.0 / 5040 + d2 * (1.0 / 362880))));
-  const double cd = 1.0 + d2 * (-0.5 + d2 * (1.0 / 24 + d2 * (-1.0 / 720 + d2 * (1.0 / 40320))));
-  const std::size_t index = static_cast<std::size_t>(k) & 63;
-  const double sk = sincos_table.sine[index], ck = sincos_table.cosine[index];
-  sine = sk * cd + ck * sd;
-  cosine = ck * cd - sk * sd;
-}
-
 inline Frame to_frame(const SE2& g) {
   double s, c;
-  sincos_fast(g.theta(), s, c);
+  detail::sincos_fast(g.theta(), s, c);
   return {g.x(), g.y(), c, s};
 }
 
@@ -223,7 +167,7 @@ struct Accumulator {
   }
   void translate(double tx, double ty) {
     if (stale) {
-      sincos_fast(angle, s, c);
+      detail::sincos_fast(angle, s, c);
       stale = false;
     }
     x += c * tx - s * ty;
@@ -414,19 +358,14 @@ class CompensatedSum {
 /// More threads than this are not started.
 constexpr int kMaxThreads = 256;
 
-int sampler_threads(int requested) {
-  if (requested < 0) throw InvalidInput("threads", "must be >= 0 (0: all hardware threads)");
-  if (requested > 0) return std::min(requested, kMaxThreads);
-  return std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, kMaxThreads);
-}
+int sampler_threads(int requested) { return std::min(resolve_threads(requested), kMaxThreads); }
 
 /// Extra memory the per-thread count arrays may take; fewer threads are used past it.
 constexpr std::size_t kCountMemoryBudget = std::size_t{1} << 30;
 
 void finish_grids(std::span<GridDensity> grids, const GridSet& set,
                   const std::vector<double>& cell_weight, const std::vector<double>& outside,
-                  double total_weight, const std::string& method,
-                  const Provenance& parameters) {
+                  double total_weight, const std::string& method, const Provenance& parameters) {
   for (std::size_t k = 0; k < grids.size(); ++k) {
     GridDensity& grid = grids[k];
     for (std::size_t i = 0; i < grid.values.size(); ++i)
@@ -438,42 +377,6 @@ void finish_grids(std::span<GridDensity> grids, const GridSet& set,
     grid.parameters["outside_fraction"] = outside[k] / total_weight;
   }
 }
-
-/// Runs worker(t) on `threads` threads and rethrows the first exception one of them threw.
-template <typename Worker>
-void run_threads(int threads, Worker&& worker) {
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  auto guarded = [&](int t) {
-    try {
-      worker(t);
-    } catch (...) {
-      std::lock_guard lock(failure_mutex);
-      if (!failure) failure = std::current_exception();
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) {
-    try {
-      pool.emplace_back(guarded, t);
-    } catch (const std::system_error&) {
-      break;  // the threads that did start take all the work; results do not depend on it
-    }
-  }
-  guarded(0);
-  for (auto& thread : pool) thread.join();
-  if (failure) std::rethrow_exception(failure);
-}
-
-}  // namespace
-
-namespace detail {
-
-void sincos_small(double t, double& sine, double& cosine) { sincos_fast(t, sine, cosine); }
-
-}  // namespace detail
-
-namespace {
 
 void run_monte_carlo(const ChainPlan& plan, std::span<GridDensity> grids,
                      const MonteCarloOptions& options) {
@@ -499,7 +402,8 @@ void run_monte_carlo(const ChainPlan& plan, std::span<GridDensity> grids,
   std::atomic<bool> stop{false};
   ProgressTracker progress(options.progress, "monte_carlo", options.samples);
 
-  run_threads(static_cast<int>(threads), [&](int t) {
+  // One loop index per thread: each takes blocks until none are left.
+  detail::parallel_for(threads, static_cast<int>(threads), [&](std::size_t t) {
     std::vector<std::uint64_t>& my_counts = counts[t];
     std::vector<std::uint64_t>& my_outside = outside[t];
     my_counts.assign(set.total_cells, 0);
@@ -572,11 +476,11 @@ void run_monte_carlo(const ChainPlan& plan, std::span<GridDensity> grids,
   }
 
   Provenance parameters{{"samples", options.samples},
-                            {"seed", options.seed},
-                            {"block_size", kMonteCarloBlockSize},
-                            {"blocks", blocks},
-                            {"generator", "xoshiro256**, block b drawn from Rng::stream(seed, b)"},
-                            {"random_factors", plan.random.size()}};
+                        {"seed", options.seed},
+                        {"block_size", kMonteCarloBlockSize},
+                        {"blocks", blocks},
+                        {"generator", "xoshiro256**, block b drawn from Rng::stream(seed, b)"},
+                        {"random_factors", plan.random.size()}};
   finish_grids(grids, set, cell_weight, outside_weight, static_cast<double>(options.samples),
                "monte_carlo", parameters);
 }
@@ -658,7 +562,9 @@ void brute_force(std::span<const SE2FactorPtr> factors, std::span<GridDensity> g
   std::uint64_t merged = 0;
   ProgressTracker progress(options.progress, "brute_force", poses);
 
-  run_threads(threads, [&](int) {
+  // One loop index per thread: each takes chunks until none are left. A chunk's merge waits only
+  // for earlier chunks, which running threads hold, so fewer threads than indices cannot deadlock.
+  detail::parallel_for(static_cast<std::size_t>(threads), threads, [&](std::size_t) {
     std::vector<double> chunk_weight(kChunk);
     std::vector<std::uint32_t> chunk_cells(kChunk * grid_count);
     std::vector<std::uint32_t> digit(random_count);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/parallel_for.hpp"
+#include "core/sincos.hpp"
 #include "kinerr/circle/angle.hpp"
 #include "kinerr/core/errors.hpp"
 #include "kinerr/core/parallel.hpp"
@@ -32,38 +33,6 @@ Eigen::Matrix3d frame_with_z(const Eigen::Vector3d& u) {
   r.col(1) = u.cross(x);
   r.col(2) = u;
   return r;
-}
-
-// sin and cos of x in [-pi, pi] by Taylor series of h = x/2 to degree 19/20 (first dropped terms
-// (pi/2)^21/21!, (pi/2)^22/22! < 3e-16) and the double-angle formulas; branch-free, so the
-// block loops vectorise.
-inline void sincos_poly(double x, double& s, double& c) {
-  const double h = 0.5 * x, h2 = h * h;
-  double ps = 1.0 / 121645100408832000.0;   // 1/19!
-  ps = ps * -h2 + 1.0 / 355687428096000.0;  // 1/17!
-  ps = ps * -h2 + 1.0 / 1307674368000.0;
-  ps = ps * -h2 + 1.0 / 6227020800.0;
-  ps = ps * -h2 + 1.0 / 39916800.0;
-  ps = ps * -h2 + 1.0 / 362880.0;
-  ps = ps * -h2 + 1.0 / 5040.0;
-  ps = ps * -h2 + 1.0 / 120.0;
-  ps = ps * -h2 + 1.0 / 6.0;
-  ps = ps * -h2 + 1.0;
-  const double sh = h * ps;
-  double pc = 1.0 / 2432902008176640000.0;   // 1/20!
-  pc = pc * -h2 + 1.0 / 6402373705728000.0;  // 1/18!
-  pc = pc * -h2 + 1.0 / 20922789888000.0;
-  pc = pc * -h2 + 1.0 / 87178291200.0;
-  pc = pc * -h2 + 1.0 / 479001600.0;
-  pc = pc * -h2 + 1.0 / 3628800.0;
-  pc = pc * -h2 + 1.0 / 40320.0;
-  pc = pc * -h2 + 1.0 / 720.0;
-  pc = pc * -h2 + 1.0 / 24.0;
-  pc = pc * -h2 + 0.5;
-  pc = pc * -h2 + 1.0;
-  const double ch = pc;
-  s = 2.0 * sh * ch;
-  c = ch * ch - sh * sh;
 }
 
 // Function multi-versioning as in core/simd_kernels.cpp: the block kernels below are compiled
@@ -126,7 +95,7 @@ void box_muller_block(const std::uint64_t* __restrict words, double* __restrict 
     u2 = u2 - 1.5;
     const double r = std::sqrt(-2.0 * log_poly(u1));
     double s, c;
-    sincos_poly(2.0 * std::numbers::pi * u2, s, c);
+    detail::sincos_fast(2.0 * std::numbers::pi * u2, s, c);
     z[i] = r * c;
     z[h + i] = r * s;
   }
@@ -140,7 +109,7 @@ void rotate_z_block(double* __restrict r0, double* __restrict r1, double* __rest
 #pragma omp simd
   for (std::size_t i = 0; i < n; ++i) {
     double se, ce;
-    sincos_poly(e[i], se, ce);
+    detail::sincos_fast(e[i], se, ce);
     const double c = cn * ce - sn * se, s = sn * ce + cn * se;
     const double a0 = r0[i], a1 = r1[i], b0 = r3[i], b1 = r4[i], c0 = r6[i], c1 = r7[i];
     r0[i] = c * a0 + s * a1, r1[i] = c * a1 - s * a0;
@@ -336,7 +305,7 @@ SE3SamplingPlan::SE3SamplingPlan(const SE3Chain& chain) {
       impl->ops.push_back(FixedOp{pending * j.before * a});
       double sv, cv;
       const double wrapped = wrap_angle(value);
-      sincos_poly(wrapped, sv, cv);
+      detail::sincos_fast(wrapped, sv, cv);
       RevoluteOp op{cv, sv, j.angle_error, 0.0, j.angle_error ? impl->dimension++ : -1};
       if (const auto* wn = dynamic_cast<const WrappedNormal*>(j.angle_error.get()))
         op.wrapped_normal_sd = wn->stddev();
@@ -469,8 +438,9 @@ void run_block(const std::vector<Op>& ops, Rng& rng, std::size_t n, Block& w, bo
           g = se3_exp(link.mean() + link.factor() * z);
         } else {
           const auto count = static_cast<double>(link.frames().size());
-          const auto k = static_cast<std::size_t>(w.u[static_cast<std::size_t>(lk.dim)][i] * count);
-          g = link.frames()[std::min(k, link.frames().size() - 1)];
+          const auto frame =
+              static_cast<std::size_t>(w.u[static_cast<std::size_t>(lk.dim)][i] * count);
+          g = link.frames()[std::min(frame, link.frames().size() - 1)];
         }
         Eigen::Matrix3d a;
         a << r0[i], r1[i], r2[i], r3[i], r4[i], r5[i], r6[i], r7[i], r8[i];

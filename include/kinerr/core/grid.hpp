@@ -28,10 +28,10 @@ struct Axis {
 /// What a grid's values are densities with respect to; fixes the cell measure used by
 /// total_mass() and l1_distance().
 enum class GridKind {
-  cartesian_xy,     ///< axes (x, y); density w.r.t. dx dy
-  polar_rphi,       ///< axes (r, phi); density w.r.t. dx dy = r dr dphi
-  orientation,      ///< axis (theta); density w.r.t. dtheta
-  cartesian_xytheta ///< axes (x, y, theta); density w.r.t. dx dy dtheta
+  cartesian_xy,      ///< axes (x, y); density w.r.t. dx dy
+  polar_rphi,        ///< axes (r, phi); density w.r.t. dx dy = r dr dphi
+  orientation,       ///< axis (theta); density w.r.t. dtheta
+  cartesian_xytheta  ///< axes (x, y, theta); density w.r.t. dx dy dtheta
 };
 
 const char* to_string(GridKind kind);
@@ -42,9 +42,9 @@ struct GridDensity {
   GridKind kind = GridKind::cartesian_xy;
   std::vector<Axis> axes;
   std::vector<double> values;
-  std::string method;            ///< "fourier", "brute_force", "monte_carlo", "exact"
-  std::string sampling;          ///< "point values" or "cell averages (histogram)"
-  Provenance parameters;     ///< every parameter the method used
+  std::string method;     ///< "fourier", "brute_force", "monte_carlo", "exact"
+  std::string sampling;   ///< "point values" or "cell averages (histogram)"
+  Provenance parameters;  ///< every parameter the method used
 
   std::size_t size() const;
   /// Allocates values (zeros) for the axes; @throws ResourceLimit past kMaxGridValues.
@@ -65,6 +65,14 @@ GridDensity make_polar_grid(double r_start, double r_step, std::size_t r_count,
                             std::size_t phi_count, const std::string& unit);
 /// Orientation grid theta_l = -pi + (l + 1/2) 2 pi / count (cell centres of [-pi, pi)).
 GridDensity make_orientation_grid(std::size_t count);
+
+/// Largest distance from (cx, cy) to a corner of the rectangle [x_lo, x_hi] x [y_lo, y_hi]: the
+/// radius a position density must reach to cover a cartesian grid.
+double corner_radius(double x_lo, double x_hi, double y_lo, double y_hi, double cx = 0.0,
+                     double cy = 0.0);
+/// corner_radius() of a planar grid's first two axes (x, y): of its outermost points, or with
+/// `cell_edges` of the outer edges of its cells (value(0) - step/2, value(count-1) + step/2).
+double corner_radius(const GridDensity& grid, bool cell_edges, double cx = 0.0, double cy = 0.0);
 
 /// Sum of value * cell measure: the integral by the midpoint rule.
 double total_mass(const GridDensity& d);

@@ -67,8 +67,10 @@ class Provenance {
   /// @throws std::out_of_range if this is not a record with field `key`.
   const Provenance& operator[](std::string_view key) const;
   const Provenance& at(std::string_view key) const { return (*this)[key]; }
-  /// Array element; @throws std::out_of_range.
+  /// Array element; @throws std::out_of_range. Both constnesses, so that p[0] on a mutable value
+  /// is not ambiguous with operator[](std::string_view) (0 also converts to a const char*).
   const Provenance& operator[](std::size_t index) const;
+  Provenance& operator[](std::size_t index);
   /// Appends to an array; a null value becomes an empty array. @throws std::logic_error.
   void push_back(Provenance value);
   /// Removes field `key` if present; returns how many were removed (0 or 1).

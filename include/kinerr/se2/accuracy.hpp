@@ -33,121 +33,11 @@
 #include "kinerr/core/grid.hpp"
 #include "kinerr/se2/chain.hpp"
 #include "kinerr/se2/exact.hpp"
+#include "kinerr/se2/radial_window.hpp"
+#include "kinerr/se2/singular_terms.hpp"
 #include "kinerr/se2/spectrum.hpp"
 
 namespace kinerr {
-
-// ----- windows ---------------------------------------------------------------------------------
-
-enum class WindowKind {
-  none,         ///< w = 1 (plain truncation at p_max)
-  hann,         ///< w(q) = (1 + cos pi q) / 2 for q <= 1
-  exponential,  ///< w(q) = exp(-alpha q^order): the spectral-method exponential filter
-  erfc          ///< w(q) = erfc((q - centre) / width) / 2: a Gaussian-smoothed cut-off
-};
-
-/// A taper of the p-integral, w(p / p_max); the Fourier reconstruction becomes the density
-/// convolved with the inverse transform of w(|k| / p_max).
-struct RadialWindow {
-  WindowKind kind = WindowKind::none;
-  double alpha = 36.0;        ///< exponential: w(1) = e^{-alpha} (36: below double rounding)
-  double order = 8.0;         ///< exponential: w = 1 - alpha q^order + ... near 0
-  double centre = 0.5;        ///< erfc
-  double width = 1.0 / 12.0;  ///< erfc: w(1) = erfc(6)/2 ~ 1e-17 with the defaults
-
-  /// w(q) for q = p / p_max >= 0 (0 beyond the point where it is negligible).
-  double operator()(double q) const;
-  /// Smallest q beyond which w(q) < 1e-18 (1 for none and hann).
-  double support() const;
-  std::string name() const;
-  Provenance describe() const;
-  /// "none", "hann", "exponential", "erfc" with default parameters.
-  /// @throws InvalidInput ("window") for other names or parameters out of range
-  /// (alpha in (0, 745], order in [1, 64], centre in (0, 1), width in (0, 1)).
-  static RadialWindow named(const std::string& name);
-  void validate() const;
-};
-
-/// The rule with every weight mu_k multiplied by w(p_k / p_max); p_max is the rule's own
-/// (parameters["p_max"], else its largest node). rule becomes "RULE+WINDOW".
-RadialQuadrature apply_window(const RadialQuadrature& quadrature, const RadialWindow& window);
-
-/// A p-rule for int_0^inf w(p/p_max) h(p) p dp whose integrand oscillates at most like
-/// e^{i p (support_radius + max_radius)} (a density supported within support_radius, evaluated
-/// out to max_radius): Gauss-Legendre panels on [0, p_c] for the part chi(p) h near p = 0 (where
-/// the trapezoid rule would miss the odd integrand's end corrections) and the trapezoid rule, with
-/// step below the aliasing limit, for the part (1 - chi(p)) h, chi(p) = erfc((p - p_c/2)/delta)/2
-/// a smooth split. About (support_radius + max_radius)/(2 pi) nodes per unit p plus a fixed
-/// number near 0, a quarter of what Gauss-Legendre panels need for the same accuracy (~1e-12).
-/// @throws InvalidInput if p_max or the radii are not finite and > 0.
-RadialQuadrature hybrid_quadrature(double p_max, double support_radius, double max_radius,
-                                   const RadialWindow& window);
-
-// ----- singular terms: the workspace boundary and the fold circles -----------------------------
-
-/// One singular function with a closed-form transform, in the canonical frame: its harmonic n
-/// contributes c_n g_|n|(r) e^{-i n phi} / (2 pi) to the density (c_{-n} = conj(c_n)), and
-/// i^n s_n c_n T_|n|(p) to the spectrum row (s_n = (-1)^n for n >= 0, 1 for n < 0).
-///  - sonine(R, mu), mu an integer or half-integer > -1: g_m(r) = (r/R)^m (1 - r^2/R^2)^mu for
-///    r < R, 0 beyond; an inverse square root at R for mu = -1/2, a jump for mu = 0, a square root
-///    for 1/2, a kink for 1. T_m(p) = 2^mu Gamma(mu + 1) R^2 J_{m+mu+1}(pR) / (pR)^{mu+1}
-///    (Sonine's first finite integral); half-integer orders from spherical Bessel functions.
-///  - logarithmic(rho): g_m(r) = int_0^inf J_m(pr) J_m(p rho) dp = Q_{m-1/2}(z) / (pi sqrt(r rho)),
-///    z = (r^2 + rho^2) / (2 r rho), which is -log|r - rho| / (pi rho) + smooth near rho (Q the
-///    toroidal Legendre function, from complete elliptic integrals and its degree recurrence).
-///    T_m(p) = J_m(p rho) / p.
-struct SingularTerm {
-  enum class Kind { sonine, logarithmic };
-  Kind kind = Kind::sonine;
-  double radius = 0.0;
-  double exponent = 0.0;  ///< mu (sonine only): an integer or a half-integer > -1
-  std::vector<std::complex<double>> coefficients;  ///< c_n, n = 0..M
-  std::string
-      origin;  ///< "workspace boundary (closed form)", "... (fitted)", "fold circle (fitted)"
-
-  double transform(int m, double p) const;  ///< T_m(p), m >= 0
-  double radial(int m, double r) const;     ///< g_m(r), m >= 0
-  Provenance describe() const;
-};
-
-/// The singular terms subtracted from the spectrum and added back exactly.
-struct SingularExpansion {
-  int band_limit = 0;
-  std::vector<SingularTerm> terms;
-  std::string note;  ///< why terms are missing, if they are
-
-  bool empty() const { return terms.empty(); }
-  /// Sum of the terms' transforms on the rule's nodes, laid out like SE2SpectrumPlan::
-  /// position_row (nodes x (2M+1), column n + M).
-  Eigen::MatrixXcd transform_row(const RadialQuadrature& quadrature) const;
-  /// b[n] += sum_terms c_n g_n(r), n = 0..M.
-  void add_radial(double r, std::complex<double>* b) const;
-  /// The density of the terms at canonical polar coordinates (r, phi).
-  double value(double r, double phi) const;
-  Provenance describe() const;
-};
-
-/// The leading workspace-boundary term of a canonical chain for band limit M (see the header
-/// comment): sonine(R, mu) with mu = (K - 3)/2 and
-///   c_n = prod_{j>=2} f_j(-nu_j) (m/2) V_m (R/2)^mu / (R sqrt(det H)) c_n^(1) e^{i n nu_1},
-/// m = K - 1, V_m the volume of the unit m-ball, det H = prod l_j / (R 2^m). Returned for K >= 2
-/// random joints that move the end point, all with nonzero lengths (mu = -1/2 for K = 2: the 2R
-/// boundary's inverse square root); otherwise the expansion is empty and note says why.
-SingularExpansion boundary_expansion(const CanonicalChain& chain, int band_limit);
-
-/// Radii (canonical frame, strictly between 0 and the reach) where the position density of a
-/// canonical chain with three position joints is singular besides the boundary: the wrist can
-/// reach distance l1 + l2 or |l1 - l2| from the base with link 3 along the radius, i.e.
-/// |l1 + l2 - l3|, l3 + |l1 - l2|, |l3 - |l1 - l2||. Empty for other chains.
-std::vector<double> fold_radii(const CanonicalChain& chain);
-
-/// Adds to `expansion` the fold circles' logarithmic and jump terms and the boundary's second
-/// order (kink) term, their coefficients fitted by least squares to the chain's spectrum row
-/// (minus the terms already in the expansion) at high p, p in [p_fit, 1.5 p_fit], where the
-/// transforms of the leading singular terms dominate. Further terms one order weaker at each
-/// radius are fitted with them (to absorb what they would leave) but not added. Chains with
-/// other than three position joints are returned unchanged.
-void fit_fold_terms(const CanonicalChain& chain, SingularExpansion& expansion, double p_fit);
 
 // ----- the accurate position density ----------------------------------------------------------
 
@@ -240,7 +130,7 @@ struct ControlledResolution {
   double angular_bound = 0.0;
   bool reached = false;  ///< error_estimate <= tolerance
   std::string reason;    ///< why the tolerance was not reached (empty if it was)
-  Provenance rationale;       ///< every step of the search
+  Provenance rationale;  ///< every step of the search
 };
 
 /// Factor between the L1 distance of runs at p_max and 2 p_max and the error estimate of the
@@ -296,8 +186,8 @@ struct FourierAccuracySpec {
 /// "error_estimate" {l1, tolerance, reached, ...}. Returns a summary for reports.
 /// @throws InvalidInput as the accurate path does.
 Provenance accurate_position_densities(const SE2Chain& chain, int band_limit,
-                                           const FourierAccuracySpec& spec,
-                                           const std::map<std::string, GridDensity>& grids,
-                                           std::map<std::string, GridDensity>& out);
+                                       const FourierAccuracySpec& spec,
+                                       const std::map<std::string, GridDensity>& grids,
+                                       std::map<std::string, GridDensity>& out);
 
 }  // namespace kinerr

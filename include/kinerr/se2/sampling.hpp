@@ -82,11 +82,4 @@ inline constexpr std::uint64_t kMaxBruteForceSamplesPerFactor = std::uint64_t{1}
 /// Monte Carlo samples per block (one random stream per block).
 inline constexpr std::uint64_t kMonteCarloBlockSize = std::uint64_t{1} << 16;
 
-namespace detail {
-/// sin t and cos t to within a few units in the last place, faster than the C library for the
-/// angles of SE(2) elements ([-pi, pi)); falls back to std::sin/std::cos for |t| > 1e5. Used by
-/// the samplers' inner loops; declared here so that it can be tested.
-void sincos_small(double t, double& sine, double& cosine);
-}  // namespace detail
-
 }  // namespace kinerr
