@@ -32,7 +32,7 @@ STAGES = {
     "se3": ["group", "chain", "urdf", "sampling", "gaussian", "queries"],
     "app": ["csv", "sha256", "provenance_json", "io", "output_set", "png_writer", "plot", "limits", "config",
             "spatial", "spatial_config", "spatial_run", "resources", "fourier_setup",
-            "cross_check", "run", "sweep"],
+            "run_densities", "cross_check", "run", "sweep"],
 }
 
 # Files that are parts of another module, split from it along a seam: they share its rank and

@@ -78,6 +78,7 @@ add_library(kinerr_app
   app/config.cpp
   app/limits.cpp
   app/resources.cpp
+  app/run_densities.cpp
   app/run.cpp
   app/fourier_setup.cpp
   app/cross_check.cpp

@@ -282,14 +282,15 @@ inline CaseResult run_case(const Arm& arm, const std::string& mode, const CheckO
   try {
     const RunConfig config = parse_run_config(run_yaml(arm, mode, opt), res.arm);
     const RunResult run = execute_run(config);
-    const auto& fourier = run.densities.at("fourier");
-    const auto& mc = run.densities.at("monte_carlo");
+    const auto& fourier = run.densities.at(Method::fourier);
+    const auto& mc = run.densities.at(Method::monte_carlo);
     const double n = static_cast<double>(opt.samples);
-    for (const auto& [grid, f] : fourier) {
-      if (!mc.count(grid)) continue;
+    for (const auto& [grid_key, f] : fourier) {
+      if (!mc.count(grid_key)) continue;
+      const std::string grid = to_string(grid_key);
       if (f.parameters.contains("error_estimate")) res.estimate = f.parameters["error_estimate"];
       const std::size_t factor = grid == "full" ? 4 : (grid == "orientation" ? 4 : 8);
-      const auto fb = block_masses(f, factor), mb = block_masses(mc.at(grid), factor);
+      const auto fb = block_masses(f, factor), mb = block_masses(mc.at(grid_key), factor);
       // A position density whose run says it missed its tolerance: the claim checked is that
       // the estimate bounds the distance, L1_blocks <= estimate + E|noise|, as a z-score with
       // the noise's sd bounded by sum_b SE_b (and E|noise| by sqrt(2/pi) sum_b SE_b).

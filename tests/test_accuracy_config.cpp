@@ -6,8 +6,8 @@
 #include <string>
 
 #include "kinerr/app/config.hpp"
-#include "kinerr/core/errors.hpp"
 #include "kinerr/app/run.hpp"
+#include "kinerr/core/errors.hpp"
 #include "kinerr/se2/exact.hpp"
 
 namespace {
@@ -84,8 +84,8 @@ TEST(AccuracyConfig, RunReportsTheEstimateAndTheExactDensity) {
   const kinerr::RunConfig config = parse(
       "fourier: {tolerance: 1e-3, nonnegative: true}\nmethods: {fourier: true, exact: true}\n");
   const kinerr::RunResult result = kinerr::execute_run(config);
-  const auto& fourier = result.densities.at("fourier").at("cartesian");
-  const auto& exact = result.densities.at("exact").at("cartesian");
+  const auto& fourier = result.densities.at(kinerr::Method::fourier, kinerr::GridName::cartesian);
+  const auto& exact = result.densities.at(kinerr::Method::exact, kinerr::GridName::cartesian);
   ASSERT_TRUE(fourier.parameters.contains("error_estimate"));
   const double estimate = fourier.parameters["error_estimate"]["l1"].get<double>();
   EXPECT_LE(estimate, 1e-3);

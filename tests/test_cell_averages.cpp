@@ -46,8 +46,8 @@ outputs: {npy: false, png: false, report: false}
                                         "two.yaml");
     config.monte_carlo->samples = samples;
     const RunResult r = execute_run(config);
-    const GridDensity& mc = r.densities.at("monte_carlo").at("cartesian");
-    const GridDensity& fourier = r.densities.at("fourier").at("cartesian");
+    const GridDensity& mc = r.densities.at(Method::monte_carlo, GridName::cartesian);
+    const GridDensity& fourier = r.densities.at(Method::fourier, GridName::cartesian);
     EXPECT_NE(fourier.sampling.find("cell averages"), std::string::npos);
     const double floor = histogram_noise_floor(mc, samples);
     const double l1 = l1_distance(fourier, mc);
@@ -59,7 +59,7 @@ outputs: {npy: false, png: false, report: false}
     other.fourier = false;
     const RunResult r2 = execute_run(other);
     const double halves =
-        l1_distance(mc, r2.densities.at("monte_carlo").at("cartesian")) / std::sqrt(2.0);
+        l1_distance(mc, r2.densities.at(Method::monte_carlo, GridName::cartesian)) / std::sqrt(2.0);
     // The L1 distance is a sum over 1600 cells (relative spread a few per cent). Measured: at 1e5
     // both ratios are 1.04 and 0.97; at 1e6 0.78 and 0.84 (the histograms are a little less
     // noisy than independent Poisson counts; the floor is then conservative, docs/validation.md).
@@ -111,8 +111,8 @@ outputs: {npy: false, png: false, report: false}
 )",
                                             "two.yaml");
   const RunResult r = execute_run(config);
-  const GridDensity& fourier = r.densities.at("fourier").at("cartesian");
-  const GridDensity& mc = r.densities.at("monte_carlo").at("cartesian");
+  const GridDensity& fourier = r.densities.at(Method::fourier, GridName::cartesian);
+  const GridDensity& mc = r.densities.at(Method::monte_carlo, GridName::cartesian);
   const SE2ExactDensity exact(config.chain, ExactOptions{});
   const GridDensity reference = exact_cell_averages(exact, make_grids(config).at("cartesian"));
   double peak = 0.0;

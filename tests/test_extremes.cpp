@@ -24,9 +24,9 @@
 #include <Eigen/Eigenvalues>
 
 #include "kinerr/app/config.hpp"
-#include "kinerr/core/errors.hpp"
-#include "kinerr/circle/joint_error.hpp"
 #include "kinerr/app/run.hpp"
+#include "kinerr/circle/joint_error.hpp"
+#include "kinerr/core/errors.hpp"
 #include "kinerr/se2/diagnostics.hpp"
 #include "kinerr/se2/queries.hpp"
 #include "kinerr/se2/resolution.hpp"
@@ -253,8 +253,8 @@ TEST_P(Extremes, FiniteUnitMassOrWarned) {
     ++tally.warned;
   } else {
     ++tally.resolved;
-    for (const auto& [grid, d] : result.densities.at("fourier"))
-      EXPECT_NEAR(total_mass(d), 1.0, kMassTolerance) << c.name() << " grid " << grid;
+    for (const auto& [grid, d] : result.densities.at(Method::fourier))
+      EXPECT_NEAR(total_mass(d), 1.0, kMassTolerance) << c.name() << " grid " << to_string(grid);
   }
 
   // 2. Deliberately too coarse, each time one thing: kinerr must say which.
@@ -393,7 +393,8 @@ TEST(ExtremesRegression, ChosenResolutionIsResolvedAndAgreesWithMonteCarlo) {
   config.monte_carlo = MonteCarloOptions{200'000, 7, 1};
   const RunResult r = execute_run(config);
   EXPECT_FALSE(has_warning(r.findings)) << describe(r.findings);
-  EXPECT_NEAR(total_mass(r.densities.at("fourier").at("cartesian")), 1.0, kMassTolerance);
+  EXPECT_NEAR(total_mass(r.densities.at(Method::fourier, GridName::cartesian)), 1.0,
+              kMassTolerance);
   ASSERT_TRUE(r.queries && r.query_monte_carlo);
   // z = (Fourier - MC) / SE: 5 standard errors (a false alarm probability of 6e-7).
   const double z = (r.queries->disc[0].probability - r.query_monte_carlo->disc[0].value) /

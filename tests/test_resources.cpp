@@ -15,15 +15,15 @@
 #include <thread>
 #include <vector>
 
-#include "planar_examples.hpp"
 #include "kinerr/app/config.hpp"
-#include "kinerr/core/errors.hpp"
-#include "kinerr/core/progress.hpp"
 #include "kinerr/app/resources.hpp"
 #include "kinerr/app/run.hpp"
+#include "kinerr/core/errors.hpp"
+#include "kinerr/core/progress.hpp"
+#include "kinerr/se2/factorize.hpp"
 #include "kinerr/se2/sampling.hpp"
 #include "kinerr/se2/spectrum.hpp"
-#include "kinerr/se2/factorize.hpp"
+#include "planar_examples.hpp"
 
 namespace kinerr {
 namespace {
@@ -140,8 +140,12 @@ void* counted_allocate_or_throw(std::size_t size) {
 
 void* operator new(std::size_t size) { return counted_allocate_or_throw(size); }
 void* operator new[](std::size_t size) { return counted_allocate_or_throw(size); }
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept { return counted_allocate(size); }
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept { return counted_allocate(size); }
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  return counted_allocate(size);
+}
+void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
+  return counted_allocate(size);
+}
 void operator delete(void* p) noexcept { counted_free(p); }
 void operator delete[](void* p) noexcept { counted_free(p); }
 void operator delete(void* p, std::size_t) noexcept { counted_free(p); }
@@ -423,8 +427,8 @@ TEST(Progress, RunReportsEachMethodAndKeepsItsResult) {
         << task;
   for (const auto& [method, grids] : plain.densities)
     for (const auto& [name, density] : grids)
-      EXPECT_EQ(density.values, reported.densities.at(method).at(name).values)
-          << method << " " << name;
+      EXPECT_EQ(density.values, reported.densities.at(method, name).values)
+          << to_string(method) << " " << to_string(name);
 }
 
 }  // namespace

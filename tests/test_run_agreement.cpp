@@ -46,7 +46,8 @@ TEST(RunAgreement, ToleranceModeQueriesAgreeWithMonteCarlo) {
   const auto [worst, count] = worst_query_z(r);
   EXPECT_LT(worst, family_wise_z_limit(count, kCrossCheckAlpha));
   // One setup: the queries' plan is the one error control chose, not the configuration's default.
-  const auto& setup = r.densities.at("fourier").at("cartesian").parameters.at("fourier_setup");
+  const auto& setup =
+      r.densities.at(Method::fourier, GridName::cartesian).parameters.at("fourier_setup");
   EXPECT_EQ(setup.at("mode"), "tolerance");
   EXPECT_EQ(setup.at("band_limit").get<int>(),
             setup.at("accurate_path").at("band_limit").get<int>());

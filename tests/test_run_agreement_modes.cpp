@@ -75,7 +75,8 @@ outputs: {npy: false, png: false, report: false}
                                             "arm4.yaml");
   const RunResult r = execute_run(config);
   // The first choice (band limit 54) was raised: the setup records every step.
-  const auto& setup = r.densities.at("fourier").at("cartesian").parameters.at("fourier_setup");
+  const auto& setup =
+      r.densities.at(Method::fourier, GridName::cartesian).parameters.at("fourier_setup");
   const auto& raised = setup.at("resolution").at("raised");
   ASSERT_GE(raised.size(), 2u) << raised.dump();
   EXPECT_GT(setup.at("band_limit").get<int>(), raised.items().front().at("band_limit").get<int>());

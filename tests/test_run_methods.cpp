@@ -3,14 +3,18 @@
 // parse; a run compares every pair of methods and gives the same numbers for 1 and 2 threads.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "kinerr/app/config.hpp"
-#include "kinerr/core/errors.hpp"
-#include "kinerr/circle/joint_error_families.hpp"
 #include "kinerr/app/run.hpp"
+#include "kinerr/circle/joint_error_families.hpp"
+#include "kinerr/core/errors.hpp"
 #include "kinerr/se2/gaussian.hpp"
 
 namespace {
@@ -109,19 +113,20 @@ TEST(RunMethods, EveryPairIsComparedAndTheThreadCountChangesNothing) {
   one.monte_carlo->threads = 1;
   const RunConfig two = parse_run_config(kRangeArm, "t.yaml");
   const RunResult a = execute_run(one), b = execute_run(two);
-  for (const char* method :
-       {"fourier", "gaussian_first_order", "gaussian_second_order", "monte_carlo"})
-    for (const char* grid : {"cartesian", "orientation"}) {
-      ASSERT_TRUE(a.densities.count(method) && a.densities.at(method).count(grid))
-          << method << " " << grid;
-      EXPECT_EQ(a.densities.at(method).at(grid).values, b.densities.at(method).at(grid).values)
-          << method << " " << grid;
+  for (const Method method : {Method::fourier, Method::gaussian_first_order,
+                              Method::gaussian_second_order, Method::monte_carlo})
+    for (const GridName grid : {GridName::cartesian, GridName::orientation}) {
+      ASSERT_TRUE(a.densities.contains(method, grid))
+          << to_string(method) << " " << to_string(grid);
+      EXPECT_EQ(a.densities.at(method, grid).values, b.densities.at(method, grid).values)
+          << to_string(method) << " " << to_string(grid);
     }
   // The run's Gaussian is the library's Gaussian of the same chain.
   const SE2Gaussian g = propagate_gaussian(one.chain, GaussianOrder::second);
   const GridDensity direct =
-      gaussian_density(g, a.densities.at("gaussian_second_order").at("cartesian"), 1);
-  EXPECT_EQ(direct.values, a.densities.at("gaussian_second_order").at("cartesian").values);
+      gaussian_density(g, a.densities.at(Method::gaussian_second_order, GridName::cartesian), 1);
+  EXPECT_EQ(direct.values,
+            a.densities.at(Method::gaussian_second_order, GridName::cartesian).values);
 
   const nlohmann::json report = compare_methods(a);
   EXPECT_EQ(report.at("cartesian").at("distances").size(), 6u);  // 4 methods, every pair
@@ -129,6 +134,45 @@ TEST(RunMethods, EveryPairIsComparedAndTheThreadCountChangesNothing) {
   EXPECT_NE(summary.find("L1(fourier, gaussian_first_order)"), std::string::npos) << summary;
   EXPECT_NE(summary.find("L1(gaussian_first_order, gaussian_second_order)"), std::string::npos)
       << summary;
+}
+
+TEST(RunDensities, NamesRoundTripAndIterateInTheFilesOrder) {
+  // The names are the files' and the report's; the enumerators must sort like the names, so
+  // that a run lists its densities in the order it always has (alphabetical).
+  std::vector<std::string> methods, grids;
+  for (const Method m :
+       {Method::brute_force, Method::exact, Method::fourier, Method::gaussian_first_order,
+        Method::gaussian_second_order, Method::monte_carlo}) {
+    EXPECT_EQ(parse_method(to_string(m)), m);
+    methods.push_back(to_string(m));
+  }
+  for (const GridName g :
+       {GridName::cartesian, GridName::full, GridName::orientation, GridName::polar}) {
+    EXPECT_EQ(parse_grid_name(to_string(g)), g);
+    grids.push_back(to_string(g));
+  }
+  EXPECT_TRUE(std::is_sorted(methods.begin(), methods.end()));
+  EXPECT_TRUE(std::is_sorted(grids.begin(), grids.end()));
+  EXPECT_EQ(parse_method("gaussian"), std::nullopt);
+  EXPECT_EQ(parse_grid_name("Cartesian"), std::nullopt);
+  EXPECT_THROW(grid_name("plane"), std::logic_error);
+
+  RunDensities d;
+  d(Method::monte_carlo, GridName::polar) = make_polar_grid(0.0, 0.1, 2, 4, "m");
+  d(Method::brute_force, GridName::orientation) = make_orientation_grid(8);
+  d(Method::brute_force, GridName::cartesian) = make_cartesian_grid(-1.0, 1.0, 2, "m");
+  std::vector<std::string> order;
+  for (const auto& [method, by_grid] : d)
+    for (const auto& [grid, density] : by_grid)
+      order.push_back(std::string(to_string(method)) + "-" + to_string(grid));
+  EXPECT_EQ(order, (std::vector<std::string>{"brute_force-cartesian", "brute_force-orientation",
+                                             "monte_carlo-polar"}));
+  EXPECT_TRUE(d.contains(Method::monte_carlo, GridName::polar));
+  EXPECT_FALSE(d.contains(Method::monte_carlo, GridName::cartesian));
+  EXPECT_EQ(d.find(Method::fourier, GridName::polar), nullptr);
+  EXPECT_EQ(d.at(Method::brute_force, GridName::orientation).kind, GridKind::orientation);
+  EXPECT_THROW(d.at(Method::fourier, GridName::polar), std::out_of_range);
+  EXPECT_THROW(d.at(Method::exact), std::out_of_range);
 }
 
 }  // namespace

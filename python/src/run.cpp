@@ -16,9 +16,9 @@ py::dict result_densities(py::object self) {
   for (auto& [method, grids] : result.densities) {
     py::dict by_grid;
     for (auto& [grid, density] : grids)
-      by_grid[py::str(grid)] =
+      by_grid[py::str(to_string(grid))] =
           py::cast(&density, py::return_value_policy::reference_internal, self);
-    methods[py::str(method)] = by_grid;
+    methods[py::str(to_string(method))] = by_grid;
   }
   return methods;
 }
@@ -159,10 +159,12 @@ void bind_run(py::module_& m) {
       .def(
           "density",
           [](RunResult& r, const std::string& method, const std::string& grid) -> GridDensity& {
-            const auto m_it = r.densities.find(method);
+            const auto kind = parse_method(method);
+            const auto m_it = kind ? r.densities.by_method.find(*kind) : r.densities.end();
             if (m_it == r.densities.end())
               throw py::key_error("no method '" + method + "' in this result");
-            const auto g_it = m_it->second.find(grid);
+            const auto name = parse_grid_name(grid);
+            const auto g_it = name ? m_it->second.find(*name) : m_it->second.end();
             if (g_it == m_it->second.end())
               throw py::key_error("no grid '" + grid + "' for method '" + method + "'");
             return g_it->second;
@@ -195,10 +197,10 @@ void bind_run(py::module_& m) {
           [](const RunResult& r) {
             std::string text = "<kinerr RunResult '" + r.config.name + "':";
             for (const auto& [method, grids] : r.densities) {
-              text += " " + method + "(";
+              text += std::string(" ") + to_string(method) + "(";
               bool first = true;
               for (const auto& [grid, d] : grids) {
-                text += (first ? "" : ", ") + grid;
+                text += std::string(first ? "" : ", ") + to_string(grid);
                 first = false;
               }
               text += ")";

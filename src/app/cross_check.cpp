@@ -74,8 +74,8 @@ nlohmann::json CrossCheck::to_json() const {
   return j;
 }
 
-CrossCheck cross_check(const std::map<std::string, GridDensity>& fourier,
-                       const std::map<std::string, GridDensity>& monte_carlo, std::uint64_t samples,
+CrossCheck cross_check(const std::map<GridName, GridDensity>& fourier,
+                       const std::map<GridName, GridDensity>& monte_carlo, std::uint64_t samples,
                        const QuerySpec* spec, const QueryAnswers* answers,
                        const QueryMonteCarlo* mc) {
   CrossCheck out;
@@ -85,8 +85,9 @@ CrossCheck cross_check(const std::map<std::string, GridDensity>& fourier,
     const double floor = histogram_noise_floor(it->second, samples);
     const double l1 = l1_distance(density, it->second);
     const double ratio = floor > 0.0 ? l1 / floor : 0.0;
-    out.checks.push_back({"grids." + grid + ": L1(fourier, monte_carlo)", "monte_carlo", l1, floor,
-                          ratio, kNoiseFloorFactor, !(ratio > kNoiseFloorFactor)});
+    out.checks.push_back({std::string("grids.") + to_string(grid) + ": L1(fourier, monte_carlo)",
+                          "monte_carlo", l1, floor, ratio, kNoiseFloorFactor,
+                          !(ratio > kNoiseFloorFactor)});
   }
   if (spec && answers && mc) {
     const auto comparisons = compare_queries(*spec, *answers, *mc);

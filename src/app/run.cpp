@@ -6,21 +6,21 @@
 #include <numbers>
 #include <sstream>
 
-#include "kinerr/core/errors.hpp"
 #include "kinerr/app/fourier_setup.hpp"
 #include "kinerr/app/io.hpp"
 #include "kinerr/app/output_set.hpp"
 #include "kinerr/app/plot.hpp"
 #include "kinerr/app/provenance_json.hpp"
 #include "kinerr/app/resources.hpp"
+#include "kinerr/core/errors.hpp"
 #include "kinerr/se2/accuracy.hpp"
 #include "kinerr/se2/exact.hpp"
+#include "kinerr/se2/factorize.hpp"
 #include "kinerr/se2/gaussian.hpp"
 #include "kinerr/se2/resolution.hpp"
 #include "kinerr/se2/sampling.hpp"
 #include "kinerr/se2/spectrum.hpp"
 #include "kinerr/se2/synthesis.hpp"
-#include "kinerr/se2/factorize.hpp"
 
 namespace kinerr {
 
@@ -43,29 +43,28 @@ GridDensity cartesian_from_spec(const CartesianGridSpec& spec, const std::string
   return d;
 }
 
-double max_corner_radius(const GridDensity& grid) {
-  double r = 0.0;
-  const Axis &x = grid.axes[0], &y = grid.axes[1];
-  for (double u : {x.value(0), x.value(x.count - 1)})
-    for (double v : {y.value(0), y.value(y.count - 1)}) r = std::max(r, std::hypot(u, v));
-  return std::max(r, 1e-9);
-}
-
-const char* method_title(const std::string& method) {
-  if (method == "fourier") return "Fourier (SE(2) convolution)";
-  if (method == "brute_force") return "Brute force";
-  if (method == "monte_carlo") return "Monte Carlo";
-  if (method == "exact") return "Exact";
-  if (method == "gaussian_first_order") return "Gaussian, first order";
-  if (method == "gaussian_second_order") return "Gaussian, second order";
+const char* method_title(Method method) {
+  switch (method) {
+    case Method::fourier:
+      return "Fourier (SE(2) convolution)";
+    case Method::brute_force:
+      return "Brute force";
+    case Method::monte_carlo:
+      return "Monte Carlo";
+    case Method::exact:
+      return "Exact";
+    case Method::gaussian_first_order:
+      return "Gaussian, first order";
+    case Method::gaussian_second_order:
+      return "Gaussian, second order";
+  }
   return "?";
 }
 
 /// The tolerance mode's error estimate (fourier.tolerance), without its search log; null if none.
 Provenance fourier_error_estimate(const RunResult& result) {
-  const auto it = result.densities.find("fourier");
-  if (it == result.densities.end()) return nullptr;
-  for (const auto& [grid, density] : it->second)
+  if (!result.densities.contains(Method::fourier)) return nullptr;
+  for (const auto& [grid, density] : result.densities.at(Method::fourier))
     if (density.parameters.contains("error_estimate")) {
       Provenance estimate = density.parameters["error_estimate"];
       estimate.erase("rationale");
@@ -76,14 +75,17 @@ Provenance fourier_error_estimate(const RunResult& result) {
 
 /// Appends findings to the result; throws InvalidInput for an error, and for a warning when
 /// fourier.unresolved is error.
-void report_findings(RunResult& result, const std::vector<ResolutionFinding>& findings, bool refuse_warnings) {
+void report_findings(RunResult& result, const std::vector<ResolutionFinding>& findings,
+                     bool refuse_warnings) {
   for (const auto& f : findings) {
     if (f.check == "radial_table" && f.severity == FindingSeverity::error)
       throw ResourceLimit(f.field + ": " + f.message);
-    if (f.severity == FindingSeverity::error || (refuse_warnings && f.severity == FindingSeverity::warning))
-      throw InvalidInput(f.field, f.message + (f.severity == FindingSeverity::warning
-                                                   ? " (fourier.unresolved: error refuses unresolved results)"
-                                                   : ""));
+    if (f.severity == FindingSeverity::error ||
+        (refuse_warnings && f.severity == FindingSeverity::warning))
+      throw InvalidInput(
+          f.field, f.message + (f.severity == FindingSeverity::warning
+                                    ? " (fourier.unresolved: error refuses unresolved results)"
+                                    : ""));
     result.findings.push_back(f);
   }
 }
@@ -111,16 +113,15 @@ Provenance accurate_route(const FourierSetup& setup) {
   return {{"route", "exact"}, {"canonical", setup.controlled_exact->canonical().describe()}};
 }
 
-void accurate_densities(const FourierSetup& setup,
-                                  const std::map<std::string, GridDensity>& grids,
-                                  std::map<std::string, GridDensity>& out) {
+void accurate_densities(const FourierSetup& setup, const std::map<std::string, GridDensity>& grids,
+                        std::map<std::string, GridDensity>& out) {
   const std::shared_ptr<const SE2AccuratePosition>& density = setup.controlled_density;
   const Provenance estimate = error_estimate_json(setup);
   for (const char* name : {"cartesian", "polar"}) {
     const auto it = grids.find(name);
     if (it == grids.end()) continue;
-    GridDensity d = density ? density->on_grid(it->second)
-                            : setup.controlled_exact->on_grid(it->second);
+    GridDensity d =
+        density ? density->on_grid(it->second) : setup.controlled_exact->on_grid(it->second);
     if (!density) {
       d.method = "fourier";  // the Fourier method's output, by error control's exact route
       d.parameters["accuracy"] = accurate_route(setup);
@@ -161,7 +162,8 @@ std::map<std::string, GridDensity> make_grids(const RunConfig& config) {
     GridDensity full;
     full.kind = GridKind::cartesian_xytheta;
     const double dt = 2 * std::numbers::pi / static_cast<double>(config.full->theta_count);
-    full.axes = {plane.axes[0], plane.axes[1],
+    full.axes = {plane.axes[0],
+                 plane.axes[1],
                  {"theta", "rad", -std::numbers::pi + 0.5 * dt, dt, config.full->theta_count}};
     full.allocate();
     grids["full"] = std::move(full);
@@ -176,9 +178,9 @@ namespace {
 using StageTracker = std::unique_ptr<ProgressTracker>;
 
 /// The Fourier densities on `grids` from the setup (point values).
-std::map<std::string, GridDensity> fourier_densities(const RunConfig& config, const FourierSetup& setup,
-                                                     const SE2SpectrumPlan& plan,
-                                                     const std::map<std::string, GridDensity>& grids) {
+std::map<std::string, GridDensity> fourier_densities(
+    const RunConfig& config, const FourierSetup& setup, const SE2SpectrumPlan& plan,
+    const std::map<std::string, GridDensity>& grids) {
   std::map<std::string, GridDensity> out;
   const PoseModel& model = setup.model;
   const auto factors = factorize(config.chain);
@@ -188,9 +190,11 @@ std::map<std::string, GridDensity> fourier_densities(const RunConfig& config, co
     accurate_densities(setup, grids, out);
   } else if (!setup.tool_frame && (grids.count("polar") || grids.count("cartesian"))) {
     const Eigen::MatrixXcd row = plan.position_row(factors);
-    if (grids.count("polar")) out["polar"] = SE2PolarSynthesis(plan, grids.at("polar")).execute(row);
+    if (grids.count("polar"))
+      out["polar"] = SE2PolarSynthesis(plan, grids.at("polar")).execute(row);
     if (grids.count("cartesian")) {
-      const SE2PositionDensity density(plan, row, max_corner_radius(grids.at("cartesian")));
+      const SE2PositionDensity density(plan, row,
+                                       std::max(corner_radius(grids.at("cartesian"), false), 1e-9));
       out["cartesian"] = density.on_grid(grids.at("cartesian"));
       out["cartesian"].parameters["radial_interpolation"] = {
           {"order", SE2RadialTable::kInterpolationOrder},
@@ -198,7 +202,8 @@ std::map<std::string, GridDensity> fourier_densities(const RunConfig& config, co
     }
   }
   if (!setup.tool_frame && grids.count("orientation"))
-    out["orientation"] = orientation_marginal(plan.orientation_coefficients(factors), grids.at("orientation"));
+    out["orientation"] =
+        orientation_marginal(plan.orientation_coefficients(factors), grids.at("orientation"));
   if (!setup.tool_frame && grids.count("full"))
     out["full"] = full_density(plan, plan.full_spectrum(factors), grids.at("full"));
   if (setup.nonnegative && !setup.accurate)
@@ -244,12 +249,13 @@ GridDensity cell_averages(const GridDensity& grid, Evaluate&& evaluate) {
   };
   const GridDensity a2 = averaged(2), a4 = averaged(4);
   GridDensity out = a4;
-  for (std::size_t i = 0; i < out.values.size(); ++i) out.values[i] = (4.0 * a4.values[i] - a2.values[i]) / 3.0;
+  for (std::size_t i = 0; i < out.values.size(); ++i)
+    out.values[i] = (4.0 * a4.values[i] - a2.values[i]) / 3.0;
   out.sampling = "cell averages (Richardson-extrapolated midpoint sub-cells, 2 and 4 per axis)";
   return out;
 }
 
-/// Fills result.densities["fourier"] on every grid and answers the queries, all from `setup`.
+/// Fills the Fourier densities of `result` on every grid and answers the queries, all from `setup`.
 void fourier_stage(const RunConfig& config, const FourierSetup& setup,
                    const std::map<std::string, GridDensity>& grids, double resolve_seconds,
                    RunResult& result, const ProgressCallback& progress) {
@@ -262,16 +268,17 @@ void fourier_stage(const RunConfig& config, const FourierSetup& setup,
   const PoseModel& model = setup.model;
   const auto factors = factorize(config.chain);
   Provenance parameters{{"band_limit", plan.band_limit()},
-                            {"p_grid", plan.quadrature().parameters},
-                            {"fourier_setup", setup.describe()},
-                            {"chain", config.chain.describe()}};
+                        {"p_grid", plan.quadrature().parameters},
+                        {"fourier_setup", setup.describe()},
+                        {"chain", config.chain.describe()}};
   if (setup.resolution) parameters["resolution"] = setup.resolution->rationale;
-  auto& out = result.densities["fourier"];
+  std::map<std::string, GridDensity> out;  // by grid name, as the se2 assessments take them
   // Can this resolution resolve the density on these grids? Decided before computing, so that
   // fourier.unresolved: error refuses early (se2/diagnostics.hpp).
   const AssessmentOptions assessment = run_assessment_options(config, setup, grids);
   report_findings(result, assess_resolution(model, plan, grids, assessment), refuse);
-  for (auto& [name, density] : fourier_densities(config, setup, plan, grids)) out[name] = std::move(density);
+  for (auto& [name, density] : fourier_densities(config, setup, plan, grids))
+    out[name] = std::move(density);
   parameters["accuracy_path"] = setup.accurate ? "accurate" : "plain";
   if (setup.accurate) parameters["accuracy"] = accurate_summary(setup);
   // Cell averages: for the grids that ask for them (grids.NAME.values) and for the cross-check
@@ -285,7 +292,7 @@ void fourier_stage(const RunConfig& config, const FourierSetup& setup,
     });
     averaged.parameters = out[name].parameters;
     if (wanted) out[name] = averaged;
-    result.fourier_cell_averages[name] = std::move(averaged);
+    result.fourier_cell_averages[grid_name(name)] = std::move(averaged);
   }
   if (setup.control && !setup.control->reached)
     report_findings(result,
@@ -305,22 +312,28 @@ void fourier_stage(const RunConfig& config, const FourierSetup& setup,
     parameters["warnings"] = Provenance::array();
     for (const auto& f : result.findings) parameters["warnings"].push_back(f.describe());
   }
-  for (auto& [name, density] : out) density.parameters.update(parameters);
+  auto& fourier = result.densities.by_method[Method::fourier];
+  for (auto& [name, density] : out) {
+    density.parameters.update(parameters);
+    fourier[grid_name(name)] = std::move(density);
+  }
   result.seconds["fourier"] = seconds_since(start);
   stage_progress->finish();
   if (config.queries) {
     const auto queries_start = Clock::now();
     result.queries = answer_queries(plan, model, *config.queries);
     for (const std::string& w : result.queries->warnings)
-      report_findings(result, {{"queries", "queries", FindingSeverity::warning, w, 0.0, 0.0}}, refuse);
+      report_findings(result, {{"queries", "queries", FindingSeverity::warning, w, 0.0, 0.0}},
+                      refuse);
     result.seconds["fourier_queries"] = seconds_since(queries_start);
   }
 }
 
 /// A sampling method's densities on every grid.
 template <class Fill>
-void sampler_stage(const std::string& method, const RunConfig& config,
-                   const std::map<std::string, GridDensity>& grids, RunResult& result, Fill&& fill) {
+void sampler_stage(Method method, const RunConfig& config,
+                   const std::map<std::string, GridDensity>& grids, RunResult& result,
+                   Fill&& fill) {
   const auto start = Clock::now();
   std::vector<std::string> names;
   std::vector<GridDensity> targets;
@@ -332,9 +345,9 @@ void sampler_stage(const std::string& method, const RunConfig& config,
   const Provenance chain_json = config.chain.describe();
   for (std::size_t i = 0; i < names.size(); ++i) {
     targets[i].parameters["chain"] = chain_json;
-    result.densities[method][names[i]] = std::move(targets[i]);
+    result.densities(method, grid_name(names[i])) = std::move(targets[i]);
   }
-  result.seconds[method] = seconds_since(start);
+  result.seconds[to_string(method)] = seconds_since(start);
 }
 
 void exact_stage(const RunConfig& config, const std::map<std::string, GridDensity>& grids,
@@ -348,7 +361,7 @@ void exact_stage(const RunConfig& config, const std::map<std::string, GridDensit
     if (name == "full" && !exact.has_full_density()) continue;
     GridDensity d = exact.on_grid(grid);
     d.parameters["chain"] = config.chain.describe();
-    result.densities["exact"][name] = std::move(d);
+    result.densities(Method::exact, grid_name(name)) = std::move(d);
   }
   result.seconds["exact"] = seconds_since(start);
   stage_progress->finish();
@@ -357,7 +370,9 @@ void exact_stage(const RunConfig& config, const std::map<std::string, GridDensit
 void gaussian_stage(GaussianOrder order, const RunConfig& config,
                     const std::map<std::string, GridDensity>& grids, RunResult& result,
                     const ProgressCallback& progress) {
-  const std::string method = std::string("gaussian_") + to_string(order);
+  const Method kind =
+      order == GaussianOrder::first ? Method::gaussian_first_order : Method::gaussian_second_order;
+  const std::string method = to_string(kind);
   const StageTracker stage_progress = std::make_unique<ProgressTracker>(progress, method, 1);
   const auto start = Clock::now();
   const SE2Gaussian gaussian = propagate_gaussian(factorize(config.chain), order);
@@ -366,7 +381,7 @@ void gaussian_stage(GaussianOrder order, const RunConfig& config,
     d.method = method;
     d.parameters["order"] = to_string(order);
     d.parameters["chain"] = config.chain.describe();
-    result.densities[method][name] = std::move(d);
+    result.densities(kind, grid_name(name)) = std::move(d);
   }
   result.seconds[method] = seconds_since(start);
   stage_progress->finish();
@@ -374,12 +389,12 @@ void gaussian_stage(GaussianOrder order, const RunConfig& config,
 
 /// Fourier against Monte Carlo: the disagreements become error-severity findings.
 void cross_check_stage(const RunConfig& config, RunResult& result) {
-  const auto& mc = result.densities["monte_carlo"];
+  const auto& mc = result.densities.by_method[Method::monte_carlo];
   const bool queries = result.queries && result.query_monte_carlo;
-  result.cross_check = cross_check(result.fourier_cell_averages, mc, config.monte_carlo->samples,
-                                   queries ? &*config.queries : nullptr,
-                                   queries ? &*result.queries : nullptr,
-                                   queries ? &*result.query_monte_carlo : nullptr);
+  result.cross_check =
+      cross_check(result.fourier_cell_averages, mc, config.monte_carlo->samples,
+                  queries ? &*config.queries : nullptr, queries ? &*result.queries : nullptr,
+                  queries ? &*result.query_monte_carlo : nullptr);
   for (const auto& f : result.cross_check->findings()) result.findings.push_back(f);
 }
 
@@ -398,7 +413,8 @@ RunResult execute_run(const RunConfig& config, const ProgressCallback& progress)
   const auto resolve_start = Clock::now();
   std::optional<FourierSetup> setup;
   if (config.fourier) setup = resolve_fourier(config);
-  check_resources(estimate_run(config, setup && setup->resolution ? &*setup->resolution : nullptr), config);
+  check_resources(estimate_run(config, setup && setup->resolution ? &*setup->resolution : nullptr),
+                  config);
   const auto grids = make_grids(config);
   if (setup) setup = raise_resolution(std::move(*setup), config, grids);
   if (setup) setup = apply_error_control(std::move(*setup), config);
@@ -410,26 +426,28 @@ RunResult execute_run(const RunConfig& config, const ProgressCallback& progress)
     BruteForceOptions options = *config.brute_force;
     options.progress = progress;
     const auto factors = factorize(config.chain);
-    sampler_stage("brute_force", config, grids, result,
+    sampler_stage(Method::brute_force, config, grids, result,
                   [&](std::span<GridDensity> g) { brute_force(factors, g, options); });
   }
   if (config.monte_carlo) {
     MonteCarloOptions options = *config.monte_carlo;
     options.progress = progress;
-    sampler_stage("monte_carlo", config, grids, result,
+    sampler_stage(Method::monte_carlo, config, grids, result,
                   [&](std::span<GridDensity> g) { monte_carlo(config.chain, g, options); });
   }
   if (result.queries && config.monte_carlo) {
     const StageTracker stage_progress =
         std::make_unique<ProgressTracker>(progress, "monte_carlo_queries", 1);
     const auto start = Clock::now();
-    result.query_monte_carlo =
-        monte_carlo_queries(factorize(config.chain), *config.queries, *result.queries, *config.monte_carlo);
+    result.query_monte_carlo = monte_carlo_queries(factorize(config.chain), *config.queries,
+                                                   *result.queries, *config.monte_carlo);
     result.seconds["monte_carlo_queries"] = seconds_since(start);
     stage_progress->finish();
   }
-  if (config.gaussian_first_order) gaussian_stage(GaussianOrder::first, config, grids, result, progress);
-  if (config.gaussian_second_order) gaussian_stage(GaussianOrder::second, config, grids, result, progress);
+  if (config.gaussian_first_order)
+    gaussian_stage(GaussianOrder::first, config, grids, result, progress);
+  if (config.gaussian_second_order)
+    gaussian_stage(GaussianOrder::second, config, grids, result, progress);
   if (setup && config.monte_carlo) cross_check_stage(config, result);
   return result;
 }
@@ -438,7 +456,8 @@ nlohmann::json compare_methods(const RunResult& result) {
   nlohmann::json report = nlohmann::json::object();
   std::map<std::string, std::map<std::string, const GridDensity*>> by_grid;
   for (const auto& [method, grids] : result.densities)
-    for (const auto& [grid, density] : grids) by_grid[grid][method] = &density;
+    for (const auto& [grid, density] : grids)
+      by_grid[to_string(grid)][to_string(method)] = &density;
   for (const auto& [grid, methods] : by_grid) {
     nlohmann::json entry;
     for (const auto& [method, density] : methods)
@@ -461,18 +480,21 @@ std::string format_summary(const RunResult& result) {
   out << std::setprecision(4);
   out << "run '" << result.config.name << "': " << result.config.chain.links.size() << " links\n";
   for (const auto& [method, seconds] : result.seconds)
-    out << "  " << std::left << std::setw(22) << method << " time " << std::fixed << std::setprecision(1)
-        << seconds * 1e3 << " ms\n" << std::defaultfloat << std::setprecision(4);
+    out << "  " << std::left << std::setw(22) << method << " time " << std::fixed
+        << std::setprecision(1) << seconds * 1e3 << " ms\n"
+        << std::defaultfloat << std::setprecision(4);
   if (const Provenance estimate = fourier_error_estimate(result); !estimate.is_null())
-    out << "  fourier L1 error estimate (plane) " << estimate["l1"].get<double>() << " for tolerance "
-        << estimate["tolerance"].get<double>() << (estimate["reached"].get<bool>() ? "" : " (NOT reached)") << "\n";
+    out << "  fourier L1 error estimate (plane) " << estimate["l1"].get<double>()
+        << " for tolerance " << estimate["tolerance"].get<double>()
+        << (estimate["reached"].get<bool>() ? "" : " (NOT reached)") << "\n";
   for (const auto& f : result.findings)
     out << "  " << to_string(f.severity) << ": " << f.to_string() << "\n";
   for (const auto& [grid, entry] : cmp.items()) {
     out << "  grid " << grid << ":\n";
     for (const auto& [method, stats] : entry["methods"].items())
-      out << "    " << std::left << std::setw(22) << method << " mass " << stats["total_mass"].get<double>()
-          << "  most negative " << stats["most_negative"].get<double>() << "\n";
+      out << "    " << std::left << std::setw(22) << method << " mass "
+          << stats["total_mass"].get<double>() << "  most negative "
+          << stats["most_negative"].get<double>() << "\n";
     if (entry.contains("distances"))
       for (const auto& d : entry["distances"])
         out << "    L1(" << d["a"].get<std::string>() << ", " << d["b"].get<std::string>()
@@ -484,7 +506,8 @@ std::string format_summary(const RunResult& result) {
     out << "  cross-check against Monte Carlo: " << result.cross_check->checks.size()
         << " comparisons (|z| limit " << result.cross_check->z_limit << ", L1 limit "
         << kNoiseFloorFactor << " x noise floor), "
-        << (disagreeing ? std::to_string(disagreeing) + " DISAGREE" : std::string("all agree")) << "\n";
+        << (disagreeing ? std::to_string(disagreeing) + " DISAGREE" : std::string("all agree"))
+        << "\n";
   }
   if (result.queries)
     out << format_queries(*result.config.queries, *result.queries,
@@ -493,17 +516,19 @@ std::string format_summary(const RunResult& result) {
   return out.str();
 }
 
-std::vector<std::string> write_run_outputs(const RunResult& result, const std::filesystem::path& directory) {
+std::vector<std::string> write_run_outputs(const RunResult& result,
+                                           const std::filesystem::path& directory) {
   const RunConfig& config = result.config;
   const std::string stem = config.name;
   OutputSet set(directory, stem);  // app/output_set.hpp: the manifest, written last, marks it whole
   if (config.outputs.npy)
     for (const auto& [method, grids] : result.densities)
       for (const auto& [grid, density] : grids) {
-        write_density(directory / (stem + "-" + method + "-" + grid), density,
-                      {{"run", config.name}, {"grid_name", grid}});
-        set.add(stem + "-" + method + "-" + grid + ".npy");
-        set.add(stem + "-" + method + "-" + grid + ".json");
+        const std::string file = stem + "-" + to_string(method) + "-" + to_string(grid);
+        write_density(directory / file, density,
+                      {{"run", config.name}, {"grid_name", to_string(grid)}});
+        set.add(file + ".npy");
+        set.add(file + ".json");
       }
   if (config.outputs.png) {
     DensityFigure figure;
@@ -511,14 +536,15 @@ std::vector<std::string> write_run_outputs(const RunResult& result, const std::f
     figure.length_unit = config.chain.length_unit;
     figure.colorbar_label = "p(x, y) [1/" + config.chain.length_unit + "^2]";
     const SE2 base = config.chain.base;
-    figure.circles.push_back({base.x(), base.y(), config.chain.reach(), "workspace r = " + std::to_string(config.chain.reach()).substr(0, 5)});
-    for (const std::string method :
-         {"exact", "fourier", "brute_force", "monte_carlo", "gaussian_first_order", "gaussian_second_order"}) {
-      auto it = result.densities.find(method);
-      if (it == result.densities.end()) continue;
-      auto grid = it->second.find(config.cartesian ? "cartesian" : "polar");
-      if (grid != it->second.end()) figure.panels.push_back({&grid->second, method_title(method)});
-    }
+    figure.circles.push_back(
+        {base.x(), base.y(), config.chain.reach(),
+         "workspace r = " + std::to_string(config.chain.reach()).substr(0, 5)});
+    for (const Method method :
+         {Method::exact, Method::fourier, Method::brute_force, Method::monte_carlo,
+          Method::gaussian_first_order, Method::gaussian_second_order})
+      if (const GridDensity* d = result.densities.find(
+              method, config.cartesian ? GridName::cartesian : GridName::polar))
+        figure.panels.push_back({d, method_title(method)});
     if (result.queries)  // the highest-density regions' contours and the nominal arm
       for (const auto& h : result.queries->hdr) {
         std::ostringstream label;
@@ -532,9 +558,11 @@ std::vector<std::string> write_run_outputs(const RunResult& result, const std::f
     }
     std::vector<OrientationCurve> curves;
     for (const auto& [method, grids] : result.densities)
-      if (auto g = grids.find("orientation"); g != grids.end()) curves.push_back({&g->second, method_title(method)});
+      if (auto g = grids.find(GridName::orientation); g != grids.end())
+        curves.push_back({&g->second, method_title(method)});
     if (!curves.empty()) {
-      write_orientation_figure(directory / (stem + "-orientation.png"), config.name + ": orientation density", curves);
+      write_orientation_figure(directory / (stem + "-orientation.png"),
+                               config.name + ": orientation density", curves);
       set.add(stem + "-orientation.png");
     }
   }
@@ -547,11 +575,13 @@ std::vector<std::string> write_run_outputs(const RunResult& result, const std::f
       report["fourier_error_estimate"] = provenance_to_json(estimate);
     if (result.cross_check) report["cross_check"] = result.cross_check->to_json();
     report["warnings"] = nlohmann::json::array();
-    for (const auto& f : result.findings) report["warnings"].push_back(provenance_to_json(f.describe()));
+    for (const auto& f : result.findings)
+      report["warnings"].push_back(provenance_to_json(f.describe()));
     if (result.queries)
-      report["queries"] = provenance_to_json(describe_queries(
-          *config.queries, *result.queries, result.query_monte_carlo ? &*result.query_monte_carlo : nullptr,
-          {config.chain.length_unit, config.angle_unit}));
+      report["queries"] = provenance_to_json(
+          describe_queries(*config.queries, *result.queries,
+                           result.query_monte_carlo ? &*result.query_monte_carlo : nullptr,
+                           {config.chain.length_unit, config.angle_unit}));
     write_file_atomically(directory / (stem + "-report.json"), report.dump(2) + "\n");
     set.add(stem + "-report.json");
   }

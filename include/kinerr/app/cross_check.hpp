@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "kinerr/app/run_densities.hpp"
 #include "kinerr/core/grid.hpp"
 #include "kinerr/se2/diagnostics.hpp"
 #include "kinerr/se2/queries.hpp"
@@ -55,8 +56,8 @@ struct CrossCheck {
 
 /// Fourier densities (by grid) against Monte Carlo histograms of `samples` draws on the same
 /// grids, and the queries' z-scores (null `mc`: none).
-CrossCheck cross_check(const std::map<std::string, GridDensity>& fourier,
-                       const std::map<std::string, GridDensity>& monte_carlo, std::uint64_t samples,
+CrossCheck cross_check(const std::map<GridName, GridDensity>& fourier,
+                       const std::map<GridName, GridDensity>& monte_carlo, std::uint64_t samples,
                        const QuerySpec* spec, const QueryAnswers* answers,
                        const QueryMonteCarlo* mc);
 

@@ -12,6 +12,7 @@
 
 #include "kinerr/app/config.hpp"
 #include "kinerr/app/cross_check.hpp"
+#include "kinerr/app/run_densities.hpp"
 #include "kinerr/core/grid.hpp"
 #include "kinerr/core/progress.hpp"
 #include "kinerr/se2/diagnostics.hpp"
@@ -21,9 +22,8 @@ namespace kinerr {
 
 struct RunResult {
   RunConfig config;
-  /// densities[method][grid], method in {fourier, brute_force, monte_carlo}, grid in
-  /// {cartesian, polar, orientation, full}.
-  std::map<std::string, std::map<std::string, GridDensity>> densities;
+  /// One density per (method, grid) the run computed.
+  RunDensities densities;
   /// Wall time of each method in seconds (all its grids, plan included).
   std::map<std::string, double> seconds;
   /// The configuration's queries answered from the Fourier transform, and their Monte Carlo
@@ -40,7 +40,7 @@ struct RunResult {
   std::optional<CrossCheck> cross_check;
   /// Cell averages of the Fourier densities (cartesian, polar, orientation) on the grids that ask
   /// for them and, when Monte Carlo runs, on every grid (the cross-check compares them).
-  std::map<std::string, GridDensity> fourier_cell_averages;
+  std::map<GridName, GridDensity> fourier_cell_averages;
   /// True when the cross-check found a disagreement and fourier.unresolved is error.
   bool refused() const;
 };
@@ -74,7 +74,8 @@ std::string format_summary(const RunResult& result);
 /// (STEM = NAME-METHOD-GRID), NAME-position.png, NAME-orientation.png and NAME-report.json, then
 /// NAME-manifest.json, last, which marks the set whole (app/output_set.hpp). Returns the names of
 /// the files written, the manifest last. @throws OutputError.
-std::vector<std::string> write_run_outputs(const RunResult& result, const std::filesystem::path& directory);
+std::vector<std::string> write_run_outputs(const RunResult& result,
+                                           const std::filesystem::path& directory);
 
 /// The paper's section-4 example as a configuration: three unit links, theta0 = 30 deg,
 /// wrapped-normal joints in the paper's eq. 9 convention with parameter sigma2, M = 10,
