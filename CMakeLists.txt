@@ -27,6 +27,9 @@ option(KINERR_BUILD_PYTHON "Build the Python module (needs pybind11 and Python 3
 option(KINERR_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(KINERR_ENABLE_OPENMP "Run the Fourier stages (p-nodes, grid syntheses) on all cores with OpenMP" ON)
 option(KINERR_INSTALL "Generate the install target" ${KINERR_IS_TOP_LEVEL})
+# One precompiled header (gtest, Eigen, the standard library and kinerr's most included headers)
+# shared by every test executable: docs/performance.md "Build and test times".
+option(KINERR_PRECOMPILE_HEADERS "Precompile the test executables' common headers once" ON)
 option(KINERR_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang, scripts/fuzz.sh)" OFF)
 
 if(KINERR_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

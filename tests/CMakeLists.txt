@@ -3,9 +3,39 @@ include(GoogleTest)
 
 # One executable per test file; a new tests/test_*.cpp joins the suite without editing this file.
 file(GLOB KINERR_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+# KINERR_PRECOMPILE_HEADERS: the first test builds the header, the others reuse it (every test has
+# the same compile options and definitions). ccache caches PCH users only with this sloppiness.
+set(KINERR_TEST_PCH_OWNER "")
+set(KINERR_TEST_LAUNCHER ${CMAKE_CXX_COMPILER_LAUNCHER})
+if(KINERR_PRECOMPILE_HEADERS AND CMAKE_CXX_COMPILER_LAUNCHER MATCHES "ccache")
+  set(KINERR_TEST_LAUNCHER ${CMAKE_COMMAND} -E env
+      CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
+      ${CMAKE_CXX_COMPILER_LAUNCHER})
+endif()
 foreach(source IN LISTS KINERR_TEST_SOURCES)
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
+  if(KINERR_PRECOMPILE_HEADERS)
+    set_target_properties(${name} PROPERTIES CXX_COMPILER_LAUNCHER "${KINERR_TEST_LAUNCHER}")
+    if(NOT KINERR_TEST_PCH_OWNER)
+      target_precompile_headers(${name} PRIVATE
+        <algorithm> <cmath> <complex> <filesystem> <fstream> <functional> <map> <memory>
+        <numbers> <sstream> <string> <vector>
+        <gtest/gtest.h> <Eigen/Dense> <nlohmann/json.hpp>
+        "${PROJECT_SOURCE_DIR}/include/kinerr/core/errors.hpp"
+        "${PROJECT_SOURCE_DIR}/include/kinerr/core/grid.hpp"
+        "${PROJECT_SOURCE_DIR}/include/kinerr/core/random.hpp"
+        "${PROJECT_SOURCE_DIR}/include/kinerr/circle/joint_error_families.hpp"
+        "${PROJECT_SOURCE_DIR}/include/kinerr/se2/factorize.hpp"
+        "${PROJECT_SOURCE_DIR}/include/kinerr/se2/spectrum.hpp"
+        "${PROJECT_SOURCE_DIR}/include/kinerr/se2/exact.hpp"
+        "${PROJECT_SOURCE_DIR}/include/kinerr/app/config.hpp"
+        "${PROJECT_SOURCE_DIR}/include/kinerr/app/run.hpp")
+      set(KINERR_TEST_PCH_OWNER ${name})
+    else()
+      target_precompile_headers(${name} REUSE_FROM ${KINERR_TEST_PCH_OWNER})
+    endif()
+  endif()
   target_link_libraries(${name} PRIVATE kinerr::app GTest::gtest_main GTest::gmock)
   # src/: the tests of kinerr's private headers (core/parallel_for.hpp, core/sincos.hpp).
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
