@@ -22,16 +22,16 @@ LAYERS = ["core", "circle", "so3", "se2", "se3", "app"]
 STAGES = {
     "core": ["errors", "parallel_for", "parallel", "progress", "random", "i_power",
              "simd_kernels", "quadrature", "sobol", "bessel_fit", "bessel", "provenance", "grid"],
-    "circle": ["angle", "joint_error", "joint_error_families", "line_error"],
+    "circle": ["angle", "joint_error", "joint_error_families", "line_error", "spread"],
     "so3": ["factors", "wigner", "spectrum", "marginals"],
     "se2": ["group", "lie", "link_error_models", "chain", "spectrum", "factors", "link_error",
             "factorize", "tool_frame",
             "synthesis", "exact", "resolution", "accuracy", "gaussian", "sampling", "queries",
-            "diagnostics"],
+            "diagnostics", "sensitivity"],
     "se3": ["group", "chain", "urdf", "sampling", "gaussian", "queries"],
     "app": ["csv", "sha256", "provenance_json", "io", "output_set", "png_writer", "plot", "limits", "config",
             "spatial", "spatial_config", "spatial_run", "resources", "fourier_setup",
-            "cross_check", "run", "sweep"],
+            "cross_check", "run", "sweep", "allocate_config", "allocate"],
 }
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*"([^"]+)"', re.M)

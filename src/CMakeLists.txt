@@ -18,6 +18,7 @@ add_library(kinerr
   circle/joint_error.cpp
   circle/joint_error_families.cpp
   circle/line_error.cpp
+  circle/spread.cpp
   so3/wigner.cpp
   so3/spectrum.cpp
   so3/marginals.cpp
@@ -38,6 +39,7 @@ add_library(kinerr
   se2/sampling.cpp
   se2/tool_frame.cpp
   se2/queries.cpp
+  se2/sensitivity.cpp
   se3/group.cpp
   se3/chain.cpp
   se3/urdf.cpp
