@@ -11,6 +11,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "kinerr/app/allocate.hpp"
 #include "kinerr/app/config.hpp"
 #include "kinerr/core/errors.hpp"
 #include "kinerr/app/io.hpp"
@@ -263,6 +264,20 @@ int run_sweep_command(const std::filesystem::path& config_path, const std::files
   return 0;
 }
 
+/// `kinerr allocate` (docs/allocation.md): exit 3 when the Monte Carlo certificate does not hold.
+int run_allocate_command(const std::filesystem::path& config_path, const std::filesystem::path& out_dir) {
+  const kinerr::AllocateConfig config = kinerr::load_allocate_config(config_path);
+  prepare_output_directory(out_dir);
+  const kinerr::AllocationResult result = kinerr::allocate(config);
+  kinerr::write_allocation_outputs(config, result, out_dir);
+  std::cout << kinerr::format_allocation(config, result) << "outputs written to " << out_dir.string() << "\n";
+  if (!result.certified()) {
+    std::cerr << "kinerr: the allocation's Monte Carlo certificate does not hold\n";
+    return kinerr::kExitDisagreement;
+  }
+  return 0;
+}
+
 /// `kinerr verify DIR [--name NAME]...`: 0 if every named set (default: every manifest in DIR)
 /// is whole, 1 if one is unfinished or DIR holds no manifest.
 int run_verify(const std::filesystem::path& directory, std::vector<std::string> names) {
@@ -308,6 +323,9 @@ int main(int argc, char** argv) {
   }
   sweep->add_option("--shard", shard, "I/N: compute only the I-th of N shards (1-based)")->excludes("--shards");
   merge->get_option("--shards")->required();
+  auto* allocate = app.add_subcommand("allocate", "Cheapest joint and link tolerances meeting a requirement");
+  allocate->add_option("config", config_path, "configuration file with an allocate section")->required();
+  allocate->add_option("--out", out_dir, "output directory")->capture_default_str();
   auto* verify = app.add_subcommand("verify", "Check that a directory's output sets are whole (their manifests)");
   std::filesystem::path verify_dir;
   std::vector<std::string> verify_names;
@@ -334,10 +352,10 @@ int main(int argc, char** argv) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help
     if (argc >= 2 && argv[1][0] != '-' && std::string(argv[1]) != "paper" && std::string(argv[1]) != "run" &&
         std::string(argv[1]) != "sweep" && std::string(argv[1]) != "merge" &&
-        std::string(argv[1]) != "verify") {
+        std::string(argv[1]) != "verify" && std::string(argv[1]) != "allocate") {
       // CLI11 would only say that a subcommand is required.
       std::cerr << "kinerr: " << one_line(std::string("unknown command '") + argv[1])
-                << "' (expected: paper, run, sweep, merge, verify)\n";
+                << "' (expected: paper, run, sweep, merge, allocate, verify)\n";
       return kExitBadInput;
     }
     // One line, like every other bad input: CLI11's own report spans two.
@@ -353,6 +371,7 @@ int main(int argc, char** argv) {
       prepare_output_directory(out_dir);
       return run_paper(out_dir);
     }
+    if (*allocate) return run_allocate_command(config_path, out_dir);
     if (*sweep || *merge) return run_sweep_command(config_path, out_dir, shard, shards, bool(*merge));
     return run_config(config_path, out_dir);
   } catch (const kinerr::ConfigError& e) {

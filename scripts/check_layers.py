@@ -31,7 +31,7 @@ STAGES = {
     "se3": ["group", "chain", "urdf", "sampling", "gaussian", "queries"],
     "app": ["csv", "sha256", "provenance_json", "io", "output_set", "png_writer", "plot", "limits", "config",
             "spatial", "spatial_config", "spatial_run", "resources", "fourier_setup",
-            "cross_check", "run", "sweep", "allocate_config", "allocate"],
+            "cross_check", "run", "sweep", "allocate", "allocate_config"],
 }
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*"([^"]+)"', re.M)

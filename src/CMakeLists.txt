@@ -81,6 +81,8 @@ add_library(kinerr_app
   app/io.cpp
   app/plot.cpp
   app/sweep.cpp
+  app/allocate_config.cpp
+  app/allocate.cpp
   app/provenance_json.cpp
   app/output_set.cpp
   app/sha256.cpp
