@@ -330,11 +330,16 @@ struct Context {
   std::vector<ToleranceQuery> queries;
   std::vector<SpreadParameter> params;
   std::size_t evaluations = 0;
+  LengthFactorCache factor_cache;
+  // Per variable: the model of each spread asked for, so that chains share model objects (and
+  // the length factors their tables) across evaluations.
+  std::vector<std::vector<std::pair<double, SE2Chain>>> models;
 
   explicit Context(const AllocateConfig& c)
       : config(c), plan(c.run.fourier_spec.band_limit, c.run.fourier_spec.quadrature) {
     plan.set_threads(resolve_threads(c.run.threads));
     for (const auto& v : c.allocate.variables) params.push_back(v.parameter);
+    models.resize(params.size());
     for (const auto& angles : c.poses) {
       chains.push_back(chain_at_pose(c.run.chain, angles));
       const SE2 nominal = chains.back().nominal_end_pose();
@@ -346,11 +351,33 @@ struct Context {
       queries.push_back(q);
     }
   }
+  /// The pose's chain with the spreads, its models taken from (or added to) `models`.
+  SE2Chain chain(std::size_t pose, const std::vector<double>& spreads) {
+    SE2Chain out = chains[pose];
+    for (std::size_t j = 0; j < params.size(); ++j) {
+      auto& list = models[j];
+      auto it = std::find_if(list.begin(), list.end(),
+                             [&](const auto& m) { return m.first == spreads[j]; });
+      if (it == list.end()) {
+        if (list.size() >= 64) list.erase(list.begin());
+        list.emplace_back(spreads[j], with_spreads(chains[0], std::span(&params[j], 1),
+                                                   std::span(&spreads[j], 1)));
+        it = list.end() - 1;
+      }
+      const SE2Link& from = it->second.links[params[j].link];
+      SE2Link& to = out.links[params[j].link];
+      if (params[j].kind == SpreadParameter::Kind::joint)
+        to.joint_error = from.joint_error;
+      else
+        to.length_error = from.length_error;
+    }
+    return out;
+  }
   QueryGradient query(std::size_t pose, const std::vector<double>& spreads, bool gradient) {
     ++evaluations;
-    const SE2Chain chain = with_spreads(chains[pose], params, spreads);
-    return gradient ? tolerance_query(plan, chain, queries[pose], params)
-                    : tolerance_query(plan, chain, queries[pose]);
+    const SE2Chain c = chain(pose, spreads);
+    return gradient ? tolerance_query(plan, c, queries[pose], params, &factor_cache)
+                    : tolerance_query(plan, c, queries[pose], {}, &factor_cache);
   }
 };
 
@@ -532,7 +559,7 @@ AllocationResult allocate(const AllocateConfig& config) {
       result.binding_poses.push_back(i);
   result.samples = spec.certificate_samples, result.seed = spec.certificate_seed;
   for (std::size_t i : result.binding_poses) {
-    const SE2Chain chain = with_spreads(ctx.chains[i], ctx.params, result.best.spreads);
+    const SE2Chain chain = ctx.chain(i, result.best.spreads);
     const auto [p, se] = monte_carlo(chain, ctx.queries[i], result.samples, result.seed);
     result.certificate.push_back(
         {i, result.probabilities[i], p, se, p >= spec.probability - 3.0 * se});
@@ -542,7 +569,7 @@ AllocationResult allocate(const AllocateConfig& config) {
       result.best.monte_carlo = c.monte_carlo, result.best.standard_error = c.standard_error;
   for (Allocation& a : result.stack_ups) {
     if (a.spreads.empty()) continue;
-    const SE2Chain chain = with_spreads(ctx.chains[a.worst_pose], ctx.params, a.spreads);
+    const SE2Chain chain = ctx.chain(a.worst_pose, a.spreads);
     std::tie(a.monte_carlo, a.standard_error) =
         monte_carlo(chain, ctx.queries[a.worst_pose], result.samples, result.seed);
   }

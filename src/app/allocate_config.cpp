@@ -172,8 +172,9 @@ AllocateSpec parse_allocate_section(const YAML::Node& node, const RunConfig& run
 
 double AllocationVariable::cost(double spread) const {
   if (grades.empty()) return coefficient / std::pow(spread, exponent);
+  // Grades come back through exp(log(s)): equal to ~1e-15 relative.
   for (const auto& [s, price] : grades)
-    if (s == spread) return price;
+    if (std::abs(s - spread) <= 1e-12 * s) return price;
   throw InvalidInput(name, "spread is not one of its grades");
 }
 

@@ -90,7 +90,7 @@ Apply length_derivative(const SE2Link& link, const SE2FactorPtr& factor) {
 
 /// factorize(chain) with T(-x0) in front, remembering which factor each parameter enters.
 Factorised factorise(const SE2Chain& chain, const Eigen::Vector2d& target,
-                     std::span<const SpreadParameter> parameters) {
+                     std::span<const SpreadParameter> parameters, LengthFactorCache* cache) {
   chain.validate();
   Factorised out;
   if (target.norm() > 0.0)
@@ -103,7 +103,8 @@ Factorised factorise(const SE2Chain& chain, const Eigen::Vector2d& target,
     out.factors.push_back(make_joint_rotation(link.nominal_angle, link.joint_error));
     if (link.length_error) {
       length[i] = out.factors.size();
-      out.factors.push_back(make_length_error_factor(link.length, link.length_error));
+      out.factors.push_back(cache ? cache->get(link.length, link.length_error)
+                                  : make_length_error_factor(link.length, link.length_error));
     } else if (link.length != 0.0) {
       out.factors.push_back(make_fixed_transform(SE2::translation(link.length, 0.0)));
     }
@@ -192,6 +193,17 @@ std::vector<cd> psi(const SE2SpectrumPlan& plan, const Factorised& f, int j,
 
 }  // namespace
 
+SE2FactorPtr LengthFactorCache::get(double length, const LengthErrorModelPtr& model) {
+  for (auto it = entries_.begin(); it != entries_.end(); ++it)
+    if (it->length == length && it->model == model) {
+      std::rotate(it, it + 1, entries_.end());
+      return entries_.back().factor;
+    }
+  if (entries_.size() >= 256) entries_.erase(entries_.begin());
+  entries_.push_back({length, model, make_length_error_factor(length, model)});
+  return entries_.back().factor;
+}
+
 double spread_value(const SE2Chain& chain, const SpreadParameter& p) {
   const SE2Link& link = link_of(chain, p);
   if (p.kind == SpreadParameter::Kind::joint) {
@@ -241,14 +253,15 @@ SE2Chain with_spreads(const SE2Chain& chain, std::span<const SpreadParameter> pa
 
 QueryGradient tolerance_query(const SE2SpectrumPlan& plan, const SE2Chain& chain,
                               const ToleranceQuery& query,
-                              std::span<const SpreadParameter> parameters) {
+                              std::span<const SpreadParameter> parameters,
+                              LengthFactorCache* cache) {
   if (!std::isfinite(query.eps) || !(query.eps > 0.0))
     throw InvalidInput("eps", "must be finite and > 0");
   if (query.delta && (!std::isfinite(*query.delta) || !(*query.delta > 0.0)))
     throw InvalidInput("delta", "must be finite and > 0");
   if (!query.target.allFinite() || !std::isfinite(query.theta0))
     throw InvalidInput("target", "must be finite");
-  const Factorised f = factorise(chain, query.target, parameters);
+  const Factorised f = factorise(chain, query.target, parameters, cache);
   const std::vector<double> weights = disc_weights(plan, query.eps);
   QueryGradient result;
   result.gradient.assign(parameters.size(), 0.0);

@@ -63,11 +63,29 @@ struct QueryGradient {
   int frequencies = 1;           ///< j = 0 .. frequencies - 1 used
 };
 
+/// Length-error factors kept across calls, keyed by (model object, length): a factor tabulates
+/// E[J_j(p (L + delta))] on first use, and a design loop asks again and again about chains that
+/// share most of their models. Holds the models it is keyed by (no reuse of a freed address).
+/// Not thread-safe: one cache per caller thread.
+class LengthFactorCache {
+ public:
+  SE2FactorPtr get(double length, const LengthErrorModelPtr& model);
+
+ private:
+  struct Entry {
+    double length;
+    LengthErrorModelPtr model;
+    SE2FactorPtr factor;
+  };
+  std::vector<Entry> entries_;  // most recent last, at most 256
+};
+
 /// The query and (for non-empty `parameters`) its gradient on `plan`, base frame. Node blocks
 /// run in parallel on plan.threads(); results do not depend on the count.
 /// @throws InvalidInput for eps or delta not finite and > 0, or a parameter the chain lacks.
 QueryGradient tolerance_query(const SE2SpectrumPlan& plan, const SE2Chain& chain,
                               const ToleranceQuery& query,
-                              std::span<const SpreadParameter> parameters = {});
+                              std::span<const SpreadParameter> parameters = {},
+                              LengthFactorCache* cache = nullptr);
 
 }  // namespace kinerr
