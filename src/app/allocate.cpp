@@ -348,6 +348,8 @@ struct Context {
       q.theta0 = nominal.theta();
       q.eps = c.allocate.eps;
       q.delta = c.allocate.delta;
+      // The orientation series stops below 1e-4 of the failure budget 1 - p per term.
+      q.joint_tolerance = 1e-4 * (1.0 - c.allocate.probability);
       queries.push_back(q);
     }
   }
