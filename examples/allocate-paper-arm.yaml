@@ -6,9 +6,11 @@
 #
 #   kinerr allocate examples/allocate-paper-arm.yaml --out out/allocate
 #
-# Resolution: the lower bound 5 deg (0.087 rad) makes c_n negligible beyond n ~ 100, so M = 100;
+# Resolution, chosen for spreads >= 5 deg (0.087 rad: c_n negligible beyond n ~ 100): M = 100;
 # p_max = 60 with 60 panels of 10 Gauss points (width 1 <= order / distance for targets within
 # 3 m). At 5 and 8 deg the disc probabilities agree with Monte Carlo (2e6 draws) to 0.2-0.9 SE.
+# The bounds reach down to 3 deg so that the worst-case stack-up has an allocation (3.5 deg);
+# its Fourier P is then off by ~1e-6 (it prints 1.000001), its Monte Carlo P is 1.
 # The sweep keeps the arm bent: near the straight pose the density has an edge at the
 # workspace boundary r = 3 and the disc integral converges slowly in p (docs/allocation.md).
 name: allocate-paper-arm
