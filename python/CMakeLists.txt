@@ -16,6 +16,7 @@ pybind11_add_module(_core MODULE NO_EXTRAS
   src/sampling.cpp
   src/run.cpp
   src/results.cpp
+  src/allocate.cpp
 )
 target_link_libraries(_core PRIVATE kinerr::app yaml-cpp)
 target_compile_definitions(_core PRIVATE KINERR_VERSION="${PROJECT_VERSION}")
@@ -24,7 +25,7 @@ if(KINERR_IS_TOP_LEVEL)
   target_compile_options(_core PRIVATE -Wall -Wextra $<$<BOOL:${KINERR_WARNINGS_AS_ERRORS}>:-Werror>)
 endif()
 
-foreach(file __init__.py config.py results.py plotting.py _core.pyi py.typed)
+foreach(file __init__.py config.py results.py plotting.py allocate.py _core.pyi py.typed)
   configure_file(kinerr/${file} ${KINERR_PYTHON_PACKAGE_DIR}/${file} COPYONLY)
 endforeach()
 
@@ -37,6 +38,7 @@ set(KINERR_PYTHON_INSTALL_DIR
 if(KINERR_INSTALL)
   install(TARGETS _core LIBRARY DESTINATION ${KINERR_PYTHON_INSTALL_DIR}/kinerr COMPONENT python)
   install(FILES kinerr/__init__.py kinerr/config.py kinerr/results.py kinerr/plotting.py
+                kinerr/allocate.py
                 kinerr/_core.pyi kinerr/py.typed
           DESTINATION ${KINERR_PYTHON_INSTALL_DIR}/kinerr COMPONENT python)
 endif()

@@ -25,6 +25,7 @@ matplotlib pictures: kinerr.plotting (imports matplotlib when used).
 from . import _core
 from ._core import *  # noqa: F401,F403  (every public name of the compiled module; see _core.pyi)
 from . import config, results
+from .allocate import allocate  # noqa: E402  (kinerr.allocate(AllocateConfig): docs/allocation.md)
 
 results.install()
 

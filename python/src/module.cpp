@@ -101,6 +101,10 @@ py::array_t<std::complex<double>> complex_array(const std::vector<std::complex<d
 
 }  // namespace kinerr::python
 
+namespace kinerr::python {
+void bind_allocate(py::module_& m);  // python/src/allocate.cpp
+}  // namespace kinerr::python
+
 PYBIND11_MODULE(_core, m) {
   using namespace kinerr::python;
   m.doc() =
@@ -119,4 +123,5 @@ PYBIND11_MODULE(_core, m) {
   bind_sampling(m);
   bind_run(m);
   bind_results(m);
+  bind_allocate(m);
 }

@@ -612,10 +612,7 @@ nlohmann::json allocation_json(const AllocateConfig& config, const Allocation& a
 
 }  // namespace
 
-void write_allocation_outputs(const AllocateConfig& config, const AllocationResult& r,
-                              const std::filesystem::path& directory) {
-  OutputSet set(directory, config.run.name);
-  const std::string stem = config.run.name + "-allocation";
+nlohmann::json allocation_report(const AllocateConfig& config, const AllocationResult& r) {
   const AllocateSpec& spec = config.allocate;
   const double to_angle = config.run.angle_unit == "rad" ? 1.0 : 180.0 / pi;
   nlohmann::json vars = nlohmann::json::array();
@@ -654,7 +651,7 @@ void write_allocation_outputs(const AllocateConfig& config, const AllocationResu
   for (const auto& a : r.stack_ups) stack.push_back(allocation_json(config, a));
   nlohmann::json requirement{{"eps", spec.eps}, {"probability", spec.probability}};
   if (spec.delta) requirement["delta"] = *spec.delta * to_angle;
-  const nlohmann::json report{
+  return nlohmann::json{
       {"kind", "allocation"},
       {"run", config.run.name},
       {"requirement", requirement},
@@ -679,7 +676,14 @@ void write_allocation_outputs(const AllocateConfig& config, const AllocationResu
       {"iterations", r.iterations},
       {"pose_evaluations", r.evaluations},
       {"seconds", r.seconds}};
-  write_file_atomically(directory / (stem + ".json"), report.dump(2) + "\n");
+}
+
+void write_allocation_outputs(const AllocateConfig& config, const AllocationResult& r,
+                              const std::filesystem::path& directory) {
+  OutputSet set(directory, config.run.name);
+  const std::string stem = config.run.name + "-allocation";
+  const AllocateSpec& spec = config.allocate;
+  write_file_atomically(directory / (stem + ".json"), allocation_report(config, r).dump(2) + "\n");
   set.add(stem + ".json");
   std::string csv = "method,variable,spread,unit,cost,min_probability\n";
   for (const Allocation* a : {&r.best, &r.stack_ups[0], &r.stack_ups[1]}) {

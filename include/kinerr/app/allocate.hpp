@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "kinerr/app/config.hpp"
 #include "kinerr/se2/sensitivity.hpp"
 
@@ -84,6 +86,8 @@ struct AllocationResult {
 /// Runs the allocation. @throws InvalidInput (no feasible allocation within the bounds).
 AllocationResult allocate(const AllocateConfig& config);
 
+/// The report NAME-allocation.json holds (docs/config.md, "allocate").
+nlohmann::json allocation_report(const AllocateConfig& config, const AllocationResult& result);
 /// NAME-allocation.json (report), NAME-allocation.csv (one row per method and variable) and
 /// NAME-manifest.json (app/output_set.hpp). @throws OutputError.
 void write_allocation_outputs(const AllocateConfig& config, const AllocationResult& result,
