@@ -174,13 +174,10 @@ std::vector<double> optimise_continuous(const std::vector<AllocationVariable>& v
     for (std::size_t j = 0; j < n; ++j)
       if (x[j] > std::log(vars[j].lower) || g[j] > 0.0) slope += g[j];
     if (!(slope < 0.0)) slope = -1.0;
-    double lo = -std::numeric_limits<double>::infinity(), hi = lo;  // feasible / infeasible t
+    // lo: the largest t found feasible, hi: the smallest found infeasible (t = 0 is one of them).
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    double lo = f0 >= 0.0 ? 0.0 : -inf, hi = f0 >= 0.0 ? inf : 0.0;
     double best = f0 >= 0.0 ? 0.0 : std::numeric_limits<double>::quiet_NaN();
-    (f0 >= 0.0 ? lo : hi) = 0.0;
-    if (f0 < 0.0)
-      hi = 0.0, lo = -std::numeric_limits<double>::infinity();
-    else
-      lo = 0.0, hi = std::numeric_limits<double>::infinity();
     double t1 = std::clamp(-(f0 - 0.5 * kBoundaryTolerance) / slope, -2.0, 2.0);
     for (int it = 0; it < 16; ++it) {
       if (std::isfinite(lo) && std::isfinite(hi) && !(t1 > lo && t1 < hi)) t1 = 0.5 * (lo + hi);
@@ -192,9 +189,11 @@ std::vector<double> optimise_continuous(const std::vector<AllocationVariable>& v
         hi = std::min(hi, t1);
         if (t1 < -40.0) return std::nullopt;  // infeasible at the lower bounds
       }
-      const double secant = (f1 - f0) / (t1 - t0);
+      // A secant only through two distinct points with a falling value; otherwise a unit step.
+      const double secant = t1 != t0 ? (f1 - f0) / (t1 - t0) : 0.0;
       double t2 = secant < 0.0 ? t1 - (f1 - 0.5 * kBoundaryTolerance) / secant
                                : t1 + (f1 < 0.0 ? -1.0 : 1.0);
+      if (!std::isfinite(t2)) t2 = t1 + (f1 < 0.0 ? -1.0 : 1.0);
       t0 = t1, f0 = f1, t1 = std::clamp(t2, t1 - 4.0, t1 + 4.0);
     }
     if (std::isnan(best)) return std::nullopt;
