@@ -40,6 +40,37 @@ for method in {row["method"] for row in rows}:
 PY
 done
 
+# Poses from a CSV next to the configuration (sweep.csv is relative to the file's directory):
+# the report names both poses and the binding pose's angles come from the file.
+mkdir -p "$work/csvcase"
+printf '20,70\n20,100\n' > "$work/csvcase/poses.csv"
+cat > "$work/csvcase/c.yaml" <<'YAML'
+name: csv
+units: {length: m, angle: deg}
+chain:
+  links:
+    - {length: 1.0, nominal_angle: 0, joint_error: {family: wrapped_normal, stddev: 15}}
+    - {length: 0.7, nominal_angle: 0, joint_error: {family: wrapped_normal, stddev: 15}}
+fourier:
+  band_limit: 36
+  p_grid: {rule: gauss_legendre, p_max: 25, panels: 25, order: 10}
+methods: {fourier: true}
+sweep: {csv: poses.csv}
+allocate:
+  requirement: {eps: 1.0, probability: 0.95}
+  variables: [{joint: 1, bounds: [15, 60]}, {joint: 2, bounds: [15, 60]}]
+  certificate: {samples: 20000, seed: 3}
+YAML
+kinerr_abs=$(cd "$(dirname "$kinerr")" && pwd)/$(basename "$kinerr")
+(cd "$work" && "$kinerr_abs" allocate csvcase/c.yaml --out "$work/csv-out" > /dev/null 2> "$work/csv.err") ||
+  fail "sweep.csv: $(cat "$work/csv.err")"
+/usr/bin/python3 - "$work/csv-out/csv-allocation.json" <<'PY' || fail "sweep.csv: report"
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["poses"] == 2 and r["pose_source"] == "csv", r["poses"]
+assert r["binding_poses"][0]["joints"][0] == 20, r["binding_poses"]
+PY
+
 # Under-resolved on purpose (p_max 3.5 cuts the disc integral where it overshoots): the
 # Fourier answer is optimistic, the certificate fails, the run exits 3 and keeps its report.
 cat > "$work/bad.yaml" <<'YAML'
