@@ -179,6 +179,25 @@ TEST(Sensitivity, ValuesEqualTheQueryAnswers) {
   EXPECT_NEAR(tolerance_query(plan(), chain, q).value, a.joint[0].probability, 1e-12);
 }
 
+// A cached length factor is the same object with its tables filled: bit-identical answers, and
+// a second call reuses it.
+TEST(Sensitivity, CachedLengthFactorsGiveTheSameAnswers) {
+  const SE2Chain chain = mixed_chain();
+  ToleranceQuery q;
+  q.target = chain.nominal_end_pose().translation();
+  q.eps = 0.12;
+  const auto params = all_parameters();
+  LengthFactorCache cache;
+  const QueryGradient plain = tolerance_query(plan(), chain, q, params);
+  const QueryGradient first = tolerance_query(plan(), chain, q, params, &cache);
+  const QueryGradient second = tolerance_query(plan(), chain, q, params, &cache);
+  EXPECT_EQ(plain.value, first.value);
+  EXPECT_EQ(first.value, second.value);
+  EXPECT_EQ(plain.gradient, second.gradient);
+  EXPECT_EQ(cache.get(chain.links[0].length, chain.links[0].length_error),
+            cache.get(chain.links[0].length, chain.links[0].length_error));
+}
+
 TEST(Sensitivity, RefusesParametersTheChainLacks) {
   SE2Chain chain = mixed_chain();
   ToleranceQuery q;

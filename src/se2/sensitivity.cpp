@@ -199,7 +199,7 @@ SE2FactorPtr LengthFactorCache::get(double length, const LengthErrorModelPtr& mo
       std::rotate(it, it + 1, entries_.end());
       return entries_.back().factor;
     }
-  if (entries_.size() >= 256) entries_.erase(entries_.begin());
+  if (entries_.size() >= kCapacity) entries_.erase(entries_.begin());
   entries_.push_back({length, model, make_length_error_factor(length, model)});
   return entries_.back().factor;
 }

@@ -69,6 +69,9 @@ struct QueryGradient {
 /// Not thread-safe: one cache per caller thread.
 class LengthFactorCache {
  public:
+  /// Entries kept (least recently used dropped first): a table is (nodes x (2M+1)) doubles,
+  /// ~1 MB at M = 100 and 600 nodes.
+  static constexpr std::size_t kCapacity = 32;
   SE2FactorPtr get(double length, const LengthErrorModelPtr& model);
 
  private:
@@ -77,7 +80,7 @@ class LengthFactorCache {
     LengthErrorModelPtr model;
     SE2FactorPtr factor;
   };
-  std::vector<Entry> entries_;  // most recent last, at most 256
+  std::vector<Entry> entries_;  // most recent last, at most kCapacity
 };
 
 /// The query and (for non-empty `parameters`) its gradient on `plan`, base frame. Node blocks
