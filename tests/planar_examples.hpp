@@ -1,7 +1,8 @@
 #pragma once
 // The shipped examples that `kinerr run` reads as planar configurations: every examples/*.yaml
-// except spatial arms (chain.dh, .poe, .urdf: app/spatial.hpp) and sweeps (a top-level `sweep`
-// section: app/sweep.hpp), which have readers of their own.
+// except spatial arms (chain.dh, .poe, .urdf: app/spatial.hpp), sweeps (a top-level `sweep`
+// section: app/sweep.hpp) and allocations (`allocate`: app/allocate.hpp), which have readers of
+// their own.
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -20,7 +21,9 @@ inline std::vector<std::filesystem::path> planar_examples(const std::filesystem:
     std::ifstream in(entry.path());
     std::stringstream text;
     text << in.rdbuf();
-    if (("\n" + text.str()).find("\nsweep:") != std::string::npos) continue;
+    const std::string body = "\n" + text.str();
+    if (body.find("\nsweep:") != std::string::npos || body.find("\nallocate:") != std::string::npos)
+      continue;
     out.push_back(entry.path());
   }
   std::sort(out.begin(), out.end());

@@ -62,12 +62,12 @@ def reduce(tree, source_dir):
 
 def planar_run_examples(directory):
     """The examples `kinerr run` reads as planar configurations: spatial arms (chain.dh, .poe,
-    .urdf) and sweeps have no typed Python configuration yet."""
+    .urdf), sweeps and allocations (kinerr.allocate) are read by readers of their own."""
     names = []
     for path in sorted(directory.glob("*.yaml")):
         tree = yaml.safe_load(path.read_text())
         chain = tree.get("chain") or {}
-        if "sweep" in tree or any(k in chain for k in ("dh", "poe", "urdf")):
+        if "sweep" in tree or "allocate" in tree or any(k in chain for k in ("dh", "poe", "urdf")):
             continue
         names.append(path.name)
     return names
