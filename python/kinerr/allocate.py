@@ -21,6 +21,7 @@ import os
 from typing import Any
 
 from . import _core
+from . import config as _config
 from .config import (Integer, Interval, Key, ListOf, Nested, Number, Run, Spec, Text, _describe,
                      _spec, config_error)
 
@@ -68,12 +69,14 @@ class AllocateConfig(Spec):
         return tree
 
 
-# Every mapping of the allocate schema by its YAML path (as kinerr.config.SPECS).
+# Every mapping of the allocate schema by its YAML path (as kinerr.config.SPECS), registered as
+# kinerr.config.ALLOCATE_SPECS: the parity test's convention for a config.md section's objects.
 SPECS: dict[str, tuple[type, ...]] = {
     "allocate": (Allocate,), "allocate.requirement": (Requirement,),
     "allocate.variables[]": (Variable,), "allocate.variables[].cost": (Cost,),
     "allocate.certificate": (Certificate,), "sweep": (Sweep,),
 }
+_config.ALLOCATE_SPECS = SPECS
 
 
 def allocate(config: AllocateConfig, out: str | os.PathLike | None = None,
