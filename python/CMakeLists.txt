@@ -18,6 +18,7 @@ pybind11_add_module(_core MODULE NO_EXTRAS
   src/results.cpp
   src/spatial.cpp
   src/sweep.cpp
+  src/allocate.cpp
 )
 target_link_libraries(_core PRIVATE kinerr::app yaml-cpp)
 target_compile_definitions(_core PRIVATE KINERR_VERSION="${PROJECT_VERSION}")
@@ -27,7 +28,7 @@ if(KINERR_IS_TOP_LEVEL)
 endif()
 
 foreach(file __init__.py config.py config_spatial.py results.py spatial.py sweeps.py plotting.py
-             _core.pyi py.typed)
+             allocate.py _core.pyi py.typed)
   configure_file(kinerr/${file} ${KINERR_PYTHON_PACKAGE_DIR}/${file} COPYONLY)
 endforeach()
 
@@ -40,7 +41,7 @@ set(KINERR_PYTHON_INSTALL_DIR
 if(KINERR_INSTALL)
   install(TARGETS _core LIBRARY DESTINATION ${KINERR_PYTHON_INSTALL_DIR}/kinerr COMPONENT python)
   install(FILES kinerr/__init__.py kinerr/config.py kinerr/config_spatial.py kinerr/results.py
-                kinerr/spatial.py kinerr/sweeps.py kinerr/plotting.py
+                kinerr/spatial.py kinerr/sweeps.py kinerr/plotting.py kinerr/allocate.py
                 kinerr/_core.pyi kinerr/py.typed
           DESTINATION ${KINERR_PYTHON_INSTALL_DIR}/kinerr COMPONENT python)
 endif()

@@ -23,16 +23,16 @@ LAYERS = ["core", "circle", "so3", "se2", "se3", "app"]
 STAGES = {
     "core": ["errors", "parallel_for", "parallel", "progress", "random", "i_power", "sincos",
              "simd_kernels", "quadrature", "sobol", "bessel_fit", "bessel_kernels", "bessel", "provenance", "grid"],
-    "circle": ["angle", "joint_error", "joint_error_families", "line_error"],
+    "circle": ["angle", "joint_error", "joint_error_families", "line_error", "spread"],
     "so3": ["factors", "wigner", "spectrum", "marginals"],
     "se2": ["group", "lie", "link_error_models", "chain", "spectrum", "factors", "link_error",
             "factorize", "tool_frame",
             "synthesis", "exact", "resolution", "radial_window", "singular_terms", "accuracy", "gaussian", "sampling", "queries", "query_monte_carlo", "query_report",
-            "diagnostics"],
+            "diagnostics", "sensitivity"],
     "se3": ["group", "chain", "urdf", "sampling", "gaussian", "queries"],
     "app": ["csv", "sha256", "provenance_json", "io", "output_set", "png_writer", "plot", "limits", "yaml_field", "config_chain", "config",
             "spatial", "spatial_config", "spatial_run", "resources", "fourier_setup",
-            "run_densities", "cross_check", "run", "sweep"],
+            "run_densities", "cross_check", "run", "sweep", "allocate", "allocate_config"],
 }
 
 # Files that are parts of another module, split from it along a seam: they share its rank and

@@ -19,6 +19,7 @@ add_library(kinerr
   circle/joint_error.cpp
   circle/joint_error_families.cpp
   circle/line_error.cpp
+  circle/spread.cpp
   so3/wigner.cpp
   so3/spectrum.cpp
   so3/marginals.cpp
@@ -43,6 +44,7 @@ add_library(kinerr
   se2/queries.cpp
   se2/query_monte_carlo.cpp
   se2/query_report.cpp
+  se2/sensitivity.cpp
   se3/group.cpp
   se3/chain.cpp
   se3/urdf.cpp
@@ -89,6 +91,8 @@ add_library(kinerr_app
   app/plot_canvas.cpp
   app/plot.cpp
   app/sweep.cpp
+  app/allocate_config.cpp
+  app/allocate.cpp
   app/provenance_json.cpp
   app/output_set.cpp
   app/sha256.cpp

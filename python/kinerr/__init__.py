@@ -28,6 +28,7 @@ from . import _core
 from ._core import *  # noqa: F401,F403  (every public name of the compiled module; see _core.pyi)
 from . import config, results, spatial, sweeps
 from .sweeps import sweep
+from .allocate import allocate  # noqa: E402  (kinerr.allocate(AllocateConfig): docs/allocation.md)
 
 results.install()
 

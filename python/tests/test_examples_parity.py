@@ -65,6 +65,8 @@ def reduce(tree, source_dir):
 
 def kind_of(tree):
     chain = tree.get("chain") or {}
+    if "allocate" in tree:
+        return "allocate"
     if "sweep" in tree:
         return "sweep"
     return "spatial" if any(k in chain for k in ("dh", "poe", "urdf")) else "planar"
@@ -72,7 +74,7 @@ def kind_of(tree):
 
 def examples_of(directory, kind):
     """The examples the CLI runs as `kind`: planar (`kinerr run`), spatial (`kinerr run`, chain
-    with dh, poe or urdf) or sweep (`kinerr sweep`)."""
+    with dh, poe or urdf), sweep (`kinerr sweep`) or allocate (`kinerr allocate`)."""
     return [p.name for p in sorted(directory.glob("*.yaml"))
             if kind_of(yaml.safe_load(p.read_text())) == kind]
 
@@ -81,6 +83,9 @@ SOURCE = __import__("pathlib").Path(__import__("os").environ.get("KINERR_SOURCE_
 EXAMPLES = examples_of(SOURCE / "examples", "planar")
 SPATIAL_EXAMPLES = examples_of(SOURCE / "examples", "spatial")
 SWEEP_EXAMPLES = examples_of(SOURCE / "examples", "sweep")
+# `kinerr allocate` examples: kinerr.allocate against the CLI in test_allocate.py (a reduced arm:
+# the examples take tens of seconds each); here they only count as covered.
+ALLOCATE_EXAMPLES = examples_of(SOURCE / "examples", "allocate")
 MAX_SO3_BAND_LIMIT = 16
 # The spatial example whose (first) Gaussian order is compared; it must have one.
 GAUSSIAN_EXAMPLE = "ur5-large.yaml"
@@ -100,12 +105,14 @@ def strip_times(report):
 
 
 def test_every_example_is_covered(source_dir):
-    """Every example is planar, spatial or a sweep, and each kind is compared below."""
+    """Every example is planar, spatial, a sweep or an allocation, and each kind is compared
+    below (allocations in test_allocate.py)."""
     assert len(EXAMPLES) >= 9 and len(SPATIAL_EXAMPLES) >= 4 and len(SWEEP_EXAMPLES) >= 1
+    assert len(ALLOCATE_EXAMPLES) >= 2
     every = sorted(p.name for p in (source_dir / "examples").glob("*.yaml"))
     gaussian = yaml.safe_load((source_dir / "examples" / GAUSSIAN_EXAMPLE).read_text())
     assert GAUSSIAN_EXAMPLE in SPATIAL_EXAMPLES and gaussian["methods"]["gaussian"]
-    assert sorted(EXAMPLES + SPATIAL_EXAMPLES + SWEEP_EXAMPLES) == every
+    assert sorted(EXAMPLES + SPATIAL_EXAMPLES + SWEEP_EXAMPLES + ALLOCATE_EXAMPLES) == every
     assert EXAMPLES == examples_of(source_dir / "examples", "planar")
 
 
