@@ -9,7 +9,8 @@ brute-force samples, grid counts, band limits, p-nodes and resolution tolerances
 the CLI. The typed objects are built from the reduced tree with kinerr.config.from_tree. Spatial
 arms (`kinerr run`, reduce_spatial(): one example keeps a Gaussian order) and sweeps (`kinerr
 sweep`, reduce_sweep()) are compared the same way: every .npy and sidecar of the spatial run and
-its report; the sweep's table (.npy), sidecar and CSV columns.
+its report; the sweep's table (.npy), sidecar and CSV columns; and allocations (`kinerr
+allocate`, fewer poses and certificate draws, the resolution kept): the whole report.
 """
 
 import json
@@ -83,8 +84,7 @@ SOURCE = __import__("pathlib").Path(__import__("os").environ.get("KINERR_SOURCE_
 EXAMPLES = examples_of(SOURCE / "examples", "planar")
 SPATIAL_EXAMPLES = examples_of(SOURCE / "examples", "spatial")
 SWEEP_EXAMPLES = examples_of(SOURCE / "examples", "sweep")
-# `kinerr allocate` examples: kinerr.allocate against the CLI in test_allocate.py (a reduced arm:
-# the examples take tens of seconds each); here they only count as covered.
+# `kinerr allocate` examples: kinerr.allocate against the CLI on fewer poses and certificate draws.
 ALLOCATE_EXAMPLES = examples_of(SOURCE / "examples", "allocate")
 MAX_SO3_BAND_LIMIT = 16
 # The spatial example whose (first) Gaussian order is compared; it must have one.
@@ -106,7 +106,7 @@ def strip_times(report):
 
 def test_every_example_is_covered(source_dir):
     """Every example is planar, spatial, a sweep or an allocation, and each kind is compared
-    below (allocations in test_allocate.py)."""
+    below."""
     assert len(EXAMPLES) >= 9 and len(SPATIAL_EXAMPLES) >= 4 and len(SWEEP_EXAMPLES) >= 1
     assert len(ALLOCATE_EXAMPLES) >= 2
     every = sorted(p.name for p in (source_dir / "examples").glob("*.yaml"))
@@ -224,3 +224,60 @@ def test_sweep_objects_equal_cli(example, source_dir, cli, tmp_path):
     assert result.sidecar() == json.loads((out / f"{name}-sweep.json").read_text())
     table = result.to_pandas()
     assert list(table.columns) == (out / f"{name}-sweep.csv").read_text().splitlines()[0].split(",")
+
+
+def strip_seconds(value):
+    """A report without its wall times, at any depth."""
+    if isinstance(value, dict):
+        return {k: strip_seconds(v) for k, v in value.items() if k != "seconds"}
+    if isinstance(value, list):
+        return [strip_seconds(v) for v in value]
+    return value
+
+
+def typed_allocation(tree):
+    """The allocation example's tree as kinerr.allocate objects, key by key (no YAML)."""
+    from kinerr.allocate import (Allocate, AllocateConfig, Certificate, Cost, Requirement, Sweep,
+                                 Variable)
+    run_tree = {k: v for k, v in tree.items() if k not in ("sweep", "allocate")}
+    # An allocation file may leave out `grids` (the reader then uses one orientation grid of 8
+    # cells, src/app/allocate_config.cpp); kinerr.config.Run always names its grids.
+    run_tree.setdefault("grids", {"orientation": {"count": 8}})
+    run = kc.from_tree(run_tree)
+    a = tree["allocate"]
+    variables = [Variable(**{k: Cost(**v) if k == "cost" else v for k, v in var.items()})
+                 for var in a["variables"]]
+    section = {"requirement": Requirement(**a["requirement"]), "variables": variables}
+    if "margin" in a:
+        section["margin"] = a["margin"]
+    if "certificate" in a:
+        section["certificate"] = Certificate(**a["certificate"])
+    sweep = Sweep(**tree["sweep"]) if "sweep" in tree else None
+    return AllocateConfig(run=run, sweep=sweep, allocate=Allocate(**section))
+
+
+@pytest.mark.parametrize("example", ALLOCATE_EXAMPLES)
+def test_allocate_objects_equal_cli(example, source_dir, cli, tmp_path):
+    """The allocation examples with at most MAX_SWEEP_COUNT angles per joint and a smaller
+    certificate (the resolution is kept: it is what the allocation was set up for)."""
+    tree = yaml.safe_load((source_dir / "examples" / example).read_text())
+    sweep = tree.get("sweep", {})
+    if "grid" in sweep:
+        sweep["grid"] = [[a, b if min(n, MAX_SWEEP_COUNT) > 1 else a, min(n, MAX_SWEEP_COUNT)]
+                         for a, b, n in sweep["grid"]]
+    if "list" in sweep:
+        sweep["list"] = sweep["list"][:MAX_SWEEP_COUNT]
+    if "csv" in sweep:
+        sweep["csv"] = str(source_dir / "examples" / sweep["csv"])
+    certificate = tree["allocate"].setdefault("certificate", {})
+    certificate["samples"] = min(certificate.get("samples", MAX_SAMPLES), MAX_SAMPLES)
+    config_path = tmp_path / example
+    config_path.write_text(yaml.safe_dump(tree, sort_keys=False))
+    out = tmp_path / "out"
+    subprocess.run([cli, "allocate", str(config_path), "--out", str(out)],
+                   check=True, capture_output=True, text=True)
+
+    report = kinerr.allocate(typed_allocation(tree))
+    name = tree.get("name", "run")
+    expected = json.loads((out / f"{name}-allocation.json").read_text())
+    assert strip_seconds(report) == strip_seconds(expected)
