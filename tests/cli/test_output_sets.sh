@@ -44,7 +44,10 @@ for f in $expected; do
   grep -q "\"name\": \"$f\"" "$out/killed-manifest.json" || fail "the manifest does not list $f"
 done
 
-# Seeded, so that a failure can be replayed; the delays spread over the whole run.
+# Seeded, so that a failure can be replayed. Odd kills: delays spread over the whole run. Even
+# kills: once the previous manifest is gone (the run has begun to replace the set, which happens
+# only after the computation, so a uniform delay may miss that window, as it did under ASan)
+# plus a random few milliseconds, so that some kills surely land while the set is being written.
 RANDOM=20261219
 complete=0
 unfinished=0
@@ -52,6 +55,10 @@ for i in $(seq 1 10); do
   delay_ms=$((RANDOM % (duration_ms + 1)))
   "$kinerr" run "$work/arm.yaml" --out "$out" --progress never > /dev/null 2>&1 &
   pid=$!
+  if [ $((i % 2)) -eq 0 ]; then
+    while [ -e "$out/killed-manifest.json" ] && kill -0 "$pid" 2> /dev/null; do :; done
+    delay_ms=$((RANDOM % 20))
+  fi
   sleep "$(awk -v ms="$delay_ms" 'BEGIN { printf "%.3f", ms / 1000 }')"
   kill -9 "$pid" 2> /dev/null
   wait "$pid" 2> /dev/null
