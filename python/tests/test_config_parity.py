@@ -118,7 +118,7 @@ def split_top(text):
 
 def spelled_keys(value, path):
     """(path, key) pairs a value spelling names: `{k1, k2: {...}}` keys of `path`, `[{...}]` keys
-    of `path[]`; upper-case names (JOINT) and symbols ([rho, phi], ...) are placeholders."""
+    of `path[]`; upper-case names (JOINT) and symbols ([rho, phi], ...) stand for values."""
     value, keys = value.strip(), set()
     if value.startswith("{"):
         for item in split_top(value[1:-1]):

@@ -92,6 +92,26 @@ GAUSSIAN_EXAMPLE = "ur5-large.yaml"
 MAX_SWEEP_COUNT = 3
 
 
+def run_cli(cli, command, tree, config_path):
+    """`kinerr COMMAND` on `tree` written as YAML to config_path; returns the output directory."""
+    config_path.write_text(yaml.safe_dump(tree, sort_keys=False))
+    out = config_path.parent / "out"
+    subprocess.run([cli, command, str(config_path), "--out", str(out)],
+                   check=True, capture_output=True, text=True)
+    return out
+
+
+def reduce_sweep_poses(sweep, source_dir):
+    """At most MAX_SWEEP_COUNT angles per joint (or listed poses); a CSV file made absolute."""
+    if "grid" in sweep:
+        sweep["grid"] = [[a, b if min(n, MAX_SWEEP_COUNT) > 1 else a, min(n, MAX_SWEEP_COUNT)]
+                         for a, b, n in sweep["grid"]]
+    if "list" in sweep:
+        sweep["list"] = sweep["list"][:MAX_SWEEP_COUNT]
+    if "csv" in sweep:
+        sweep["csv"] = str(source_dir / "examples" / sweep["csv"])
+
+
 def strip_times(report):
     report = dict(report)
     report.pop("seconds")
@@ -119,11 +139,7 @@ def test_every_example_is_covered(source_dir):
 @pytest.mark.parametrize("example", EXAMPLES)
 def test_python_objects_equal_cli(example, source_dir, cli, tmp_path):
     tree = reduce(yaml.safe_load((source_dir / "examples" / example).read_text()), source_dir)
-    config_path = tmp_path / example
-    config_path.write_text(yaml.safe_dump(tree, sort_keys=False))
-    out = tmp_path / "out"
-    subprocess.run([cli, "run", str(config_path), "--out", str(out)],
-                   check=True, capture_output=True, text=True)
+    out = run_cli(cli, "run", tree, tmp_path / example)
 
     run = kc.from_tree(tree)
     assert isinstance(run, kc.Run)
@@ -167,11 +183,7 @@ def reduce_spatial(tree, source_dir, keep_gaussian):
 def test_spatial_objects_equal_cli(example, source_dir, cli, tmp_path):
     tree = yaml.safe_load((source_dir / "examples" / example).read_text())
     tree = reduce_spatial(tree, source_dir, keep_gaussian=example == GAUSSIAN_EXAMPLE)
-    config_path = tmp_path / example
-    config_path.write_text(yaml.safe_dump(tree, sort_keys=False))
-    out = tmp_path / "out"
-    subprocess.run([cli, "run", str(config_path), "--out", str(out)],
-                   check=True, capture_output=True, text=True)
+    out = run_cli(cli, "run", tree, tmp_path / example)
 
     run = kc.from_tree(tree)
     assert isinstance(run, kc.SpatialRun)
@@ -193,14 +205,7 @@ def test_spatial_objects_equal_cli(example, source_dir, cli, tmp_path):
 def reduce_sweep(tree, source_dir):
     """A sweep example with at most MAX_SWEEP_COUNT angles per joint and capped p-nodes."""
     tree = reduce(tree, source_dir)
-    sweep = tree["sweep"]
-    if "grid" in sweep:
-        sweep["grid"] = [[a, b if min(n, MAX_SWEEP_COUNT) > 1 else a, min(n, MAX_SWEEP_COUNT)]
-                         for a, b, n in sweep["grid"]]
-    if "list" in sweep:
-        sweep["list"] = sweep["list"][:MAX_SWEEP_COUNT]
-    if "csv" in sweep:
-        sweep["csv"] = str(source_dir / "examples" / sweep["csv"])
+    reduce_sweep_poses(tree["sweep"], source_dir)
     return tree
 
 
@@ -208,11 +213,7 @@ def reduce_sweep(tree, source_dir):
 def test_sweep_objects_equal_cli(example, source_dir, cli, tmp_path):
     tree = reduce_sweep(yaml.safe_load((source_dir / "examples" / example).read_text()),
                         source_dir)
-    config_path = tmp_path / example
-    config_path.write_text(yaml.safe_dump(tree, sort_keys=False))
-    out = tmp_path / "out"
-    subprocess.run([cli, "sweep", str(config_path), "--out", str(out)],
-                   check=True, capture_output=True, text=True)
+    out = run_cli(cli, "sweep", tree, tmp_path / example)
 
     run = kc.from_tree(tree)
     assert isinstance(run, kc.Run) and isinstance(run.sweep, kc.Sweep)
@@ -261,21 +262,10 @@ def test_allocate_objects_equal_cli(example, source_dir, cli, tmp_path):
     """The allocation examples with at most MAX_SWEEP_COUNT angles per joint and a smaller
     certificate (the resolution is kept: it is what the allocation was set up for)."""
     tree = yaml.safe_load((source_dir / "examples" / example).read_text())
-    sweep = tree.get("sweep", {})
-    if "grid" in sweep:
-        sweep["grid"] = [[a, b if min(n, MAX_SWEEP_COUNT) > 1 else a, min(n, MAX_SWEEP_COUNT)]
-                         for a, b, n in sweep["grid"]]
-    if "list" in sweep:
-        sweep["list"] = sweep["list"][:MAX_SWEEP_COUNT]
-    if "csv" in sweep:
-        sweep["csv"] = str(source_dir / "examples" / sweep["csv"])
+    reduce_sweep_poses(tree.get("sweep", {}), source_dir)
     certificate = tree["allocate"].setdefault("certificate", {})
     certificate["samples"] = min(certificate.get("samples", MAX_SAMPLES), MAX_SAMPLES)
-    config_path = tmp_path / example
-    config_path.write_text(yaml.safe_dump(tree, sort_keys=False))
-    out = tmp_path / "out"
-    subprocess.run([cli, "allocate", str(config_path), "--out", str(out)],
-                   check=True, capture_output=True, text=True)
+    out = run_cli(cli, "allocate", tree, tmp_path / example)
 
     report = kinerr.allocate(typed_allocation(tree))
     name = tree.get("name", "run")
