@@ -8,9 +8,9 @@
 
 #include "kinerr/se2/accuracy.hpp"
 #include "kinerr/se2/exact.hpp"
+#include "kinerr/se2/factorize.hpp"
 #include "kinerr/se2/spectrum.hpp"
 #include "kinerr/se2/synthesis.hpp"
-#include "kinerr/se2/factorize.hpp"
 
 namespace {
 

@@ -3,9 +3,9 @@
 // the design loop: same grids and lengths, new error parameters every call.
 #include <benchmark/benchmark.h>
 
+#include "kinerr/se2/factorize.hpp"
 #include "kinerr/se2/spectrum.hpp"
 #include "kinerr/se2/synthesis.hpp"
-#include "kinerr/se2/factorize.hpp"
 
 namespace {
 

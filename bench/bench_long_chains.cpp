@@ -15,12 +15,12 @@
 #include <vector>
 
 #include "kinerr/core/errors.hpp"
+#include "kinerr/se2/factorize.hpp"
 #include "kinerr/se2/gaussian.hpp"
 #include "kinerr/se2/resolution.hpp"
 #include "kinerr/se2/sampling.hpp"
 #include "kinerr/se2/spectrum.hpp"
 #include "kinerr/se2/synthesis.hpp"
-#include "kinerr/se2/factorize.hpp"
 
 namespace {
 
@@ -219,7 +219,8 @@ void BM_MonteCarloMatchedAccuracy(benchmark::State& state) {
     const double half = res.window_half_width, h = 2.0 * half / 100.0;
     grid.axes = {{"x", "m", res.window_centre.x() - half + 0.5 * h, h, 100},
                  {"y", "m", res.window_centre.y() - half + 0.5 * h, h, 100}};
-    const GridDensity d = SE2PositionDensity(plan, plan.position_row(factorize(chain)), 2.0).on_grid(grid);
+    const GridDensity d =
+        SE2PositionDensity(plan, plan.position_row(factorize(chain)), 2.0).on_grid(grid);
     double sum = 0.0;
     for (std::size_t i = 0; i < d.size(); ++i) {
       const double q = std::max(d.values[i], 0.0) * d.cell_measure(i);
@@ -230,7 +231,12 @@ void BM_MonteCarloMatchedAccuracy(benchmark::State& state) {
     state.counters["samples_l1_1e-3"] = root * root / 1e-6;
   }
 }
-BENCHMARK(BM_MonteCarloMatchedAccuracy)->Arg(100)->Arg(1000)->ArgName("links")->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MonteCarloMatchedAccuracy)
+    ->Arg(100)
+    ->Arg(1000)
+    ->ArgName("links")
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 
 /// The Gaussian methods on a 100-link chain: propagation and a 100 x 100 position grid.
 void BM_LongChainGaussian(benchmark::State& state) {

@@ -5,8 +5,8 @@
 
 #include "kinerr/core/grid.hpp"
 #include "kinerr/se2/chain.hpp"
-#include "kinerr/se2/sampling.hpp"
 #include "kinerr/se2/factorize.hpp"
+#include "kinerr/se2/sampling.hpp"
 
 namespace {
 

@@ -1,9 +1,9 @@
-// kinerr_calibrate_resources: measures the cost model's constants (include/kinerr/app/resources.hpp)
-// on this machine. Each case isolates one constant; it runs the case on one thread, takes the
-// least of three wall times per method and prints the estimate with the current constants, the
-// measured time and their ratio, and the constant that would make the estimate exact
-// (current x ratio). docs/resources.md records a measurement; the library's constants are the
-// measured ones times a safety factor.
+// kinerr_calibrate_resources: measures the cost model's constants
+// (include/kinerr/app/resources.hpp) on this machine. Each case isolates one constant; it runs the
+// case on one thread, takes the least of three wall times per method and prints the estimate with
+// the current constants, the measured time and their ratio, and the constant that would make the
+// estimate exact (current x ratio). docs/resources.md records a measurement; the library's
+// constants are the measured ones times a safety factor.
 //
 //   build/bench/kinerr_calibrate_resources                 the calibration cases
 //   build/bench/kinerr_calibrate_resources examples/*.yaml  estimate against a run, per method
@@ -14,9 +14,9 @@
 #include <vector>
 
 #include "kinerr/app/config.hpp"
-#include "kinerr/circle/joint_error.hpp"
 #include "kinerr/app/resources.hpp"
 #include "kinerr/app/run.hpp"
+#include "kinerr/circle/joint_error.hpp"
 
 namespace {
 

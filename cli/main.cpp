@@ -270,12 +270,14 @@ int run_sweep_command(const std::filesystem::path& config_path,
 }
 
 /// `kinerr allocate` (docs/allocation.md): exit 3 when the Monte Carlo certificate does not hold.
-int run_allocate_command(const std::filesystem::path& config_path, const std::filesystem::path& out_dir) {
+int run_allocate_command(const std::filesystem::path& config_path,
+                         const std::filesystem::path& out_dir) {
   const kinerr::AllocateConfig config = kinerr::load_allocate_config(config_path);
   prepare_output_directory(out_dir);
   const kinerr::AllocationResult result = kinerr::allocate(config);
   kinerr::write_allocation_outputs(config, result, out_dir);
-  std::cout << kinerr::format_allocation(config, result) << "outputs written to " << out_dir.string() << "\n";
+  std::cout << kinerr::format_allocation(config, result) << "outputs written to "
+            << out_dir.string() << "\n";
   if (!result.certified()) {
     std::cerr << "kinerr: the allocation's Monte Carlo certificate does not hold\n";
     return kinerr::kExitDisagreement;
@@ -335,8 +337,8 @@ int main(int argc, char** argv) {
   sweep->add_option("--shard", shard, "I/N: compute only the I-th of N shards (1-based)")
       ->excludes("--shards");
   merge->get_option("--shards")->required();
-  auto* allocate = app.add_subcommand("allocate",
-                                      "Cheapest joint and link tolerances meeting a requirement");
+  auto* allocate =
+      app.add_subcommand("allocate", "Cheapest joint and link tolerances meeting a requirement");
   allocate->add_option("config", config_path, "configuration file with an allocate section")
       ->required();
   allocate->add_option("--out", out_dir, "output directory")->capture_default_str();
@@ -368,9 +370,10 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help
-    if (argc >= 2 && argv[1][0] != '-' && std::string(argv[1]) != "paper" && std::string(argv[1]) != "run" &&
-        std::string(argv[1]) != "sweep" && std::string(argv[1]) != "merge" &&
-        std::string(argv[1]) != "verify" && std::string(argv[1]) != "allocate") {
+    if (argc >= 2 && argv[1][0] != '-' && std::string(argv[1]) != "paper" &&
+        std::string(argv[1]) != "run" && std::string(argv[1]) != "sweep" &&
+        std::string(argv[1]) != "merge" && std::string(argv[1]) != "verify" &&
+        std::string(argv[1]) != "allocate") {
       // CLI11 would only say that a subcommand is required.
       std::cerr << "kinerr: " << one_line(std::string("unknown command '") + argv[1])
                 << "' (expected: paper, run, sweep, merge, allocate, verify)\n";

@@ -9,8 +9,8 @@
 #include <cstdio>
 #include <string>
 
-#include "kinerr/core/progress.hpp"
 #include "kinerr/app/resources.hpp"
+#include "kinerr/core/progress.hpp"
 
 namespace kinerr_cli {
 

@@ -9,8 +9,8 @@
 
 #include "kinerr/app/config.hpp"
 #include "kinerr/app/csv.hpp"
-#include "kinerr/core/errors.hpp"
 #include "kinerr/circle/joint_error_families.hpp"
+#include "kinerr/core/errors.hpp"
 #include "kinerr/core/random.hpp"
 #include "kinerr/se2/link_error.hpp"
 

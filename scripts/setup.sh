@@ -2,9 +2,9 @@
 # Installs what kinerr needs to build, test and benchmark on Debian 12 (run as root).
 # Idempotent: packages that are already present are left alone. clang-14 with libclang-rt-14-dev
 # (libFuzzer and the sanitizer runtimes) and llvm-14 (llvm-symbolizer, for readable reports) are
-# for scripts/fuzz.sh; urdfdom reads URDF arms, Orocos KDL (LGPL, tests only) checks their forward
-# kinematics; GNU parallel, pandas, nbconvert and ipykernel are for the sweep, Python and notebook
-# tests.
+# for scripts/fuzz.sh, clang-format-14 for the format test; urdfdom reads URDF arms, Orocos KDL
+# (LGPL, tests only) checks their forward kinematics; GNU parallel, pandas, nbconvert and
+# ipykernel are for the sweep, Python and notebook tests.
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
@@ -13,7 +13,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   pybind11-dev python3-pybind11 python3-dev
   python3-numpy python3-scipy python3-matplotlib python3-mpmath python3-pytest
-  clang-14 libclang-rt-14-dev llvm-14
+  clang-14 libclang-rt-14-dev llvm-14 clang-format-14
   liburdfdom-dev liborocos-kdl-dev
   parallel python3-pandas jupyter-nbconvert python3-ipykernel
 )

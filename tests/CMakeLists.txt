@@ -72,6 +72,13 @@ if(Python3_Interpreter_FOUND)
                    ${PROJECT_SOURCE_DIR})
 endif()
 
+# Every C++ file of the tree is what clang-format makes of it (the root .clang-format).
+find_program(KINERR_CLANG_FORMAT NAMES clang-format-14)
+if(KINERR_CLANG_FORMAT)
+  add_test(NAME check_format
+           COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_format.sh ${KINERR_CLANG_FORMAT})
+endif()
+
 # Orocos KDL (LGPL) is the independent forward-kinematics reference of the SE(3) arms; it is
 # linked into that test only, never into kinerr.
 if(TARGET test_se3_fk)

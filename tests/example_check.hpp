@@ -10,8 +10,8 @@
 
 #include "kinerr/app/config.hpp"
 #include "kinerr/app/run.hpp"
-#include "kinerr/se2/queries.hpp"
 #include "kinerr/se2/factorize.hpp"
+#include "kinerr/se2/queries.hpp"
 
 namespace kinerr::testing {
 

@@ -12,12 +12,12 @@
 #include <numbers>
 #include <vector>
 
-#include "kinerr/core/errors.hpp"
 #include "kinerr/circle/joint_error_families.hpp"
+#include "kinerr/core/errors.hpp"
 #include "kinerr/se2/accuracy.hpp"
 #include "kinerr/se2/exact.hpp"
-#include "kinerr/se2/spectrum.hpp"
 #include "kinerr/se2/factorize.hpp"
+#include "kinerr/se2/spectrum.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -38,7 +38,6 @@ constexpr double deg = pi / 180.0;
 kinerr::AngleErrorModelPtr wn(double stddev_deg) {
   return std::make_shared<kinerr::WrappedNormal>(kinerr::WrappedNormal::standard(stddev_deg * deg));
 }
-
 
 /// A 3R arm with unequal links, a base, a tool and an exact joint (three random joints).
 SE2Chain general_arm() {

@@ -13,9 +13,9 @@
 #include <numbers>
 #include <vector>
 
-#include "kinerr/core/errors.hpp"
 #include "kinerr/circle/joint_error.hpp"
 #include "kinerr/circle/joint_error_families.hpp"
+#include "kinerr/core/errors.hpp"
 #include "kinerr/core/random.hpp"
 #include "kinerr/se2/chain.hpp"
 #include "kinerr/se2/exact.hpp"
@@ -40,7 +40,6 @@ kinerr::AngleErrorModelPtr wn(double stddev_deg) {
 kinerr::AngleErrorModelPtr von_mises(double kappa) {
   return std::make_shared<kinerr::VonMises>(kappa);
 }
-
 
 /// Seeded Monte Carlo draws of the end pose, through the chain's own forward kinematics.
 template <class Visit>

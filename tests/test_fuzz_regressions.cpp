@@ -16,8 +16,8 @@
 
 #include <unistd.h>
 
-#include "planar_examples.hpp"
 #include "../fuzz/loaders.hpp"
+#include "planar_examples.hpp"
 
 namespace {
 

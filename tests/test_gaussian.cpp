@@ -15,10 +15,10 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
-#include "kinerr/core/errors.hpp"
-#include "kinerr/core/grid.hpp"
 #include "kinerr/circle/joint_error.hpp"
 #include "kinerr/circle/joint_error_families.hpp"
+#include "kinerr/core/errors.hpp"
+#include "kinerr/core/grid.hpp"
 #include "kinerr/core/random.hpp"
 #include "kinerr/se2/gaussian.hpp"
 #include "kinerr/se2/resolution.hpp"

@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
+#include "kinerr/app/io.hpp"
 #include "kinerr/core/errors.hpp"
 #include "kinerr/core/grid.hpp"
-#include "kinerr/app/io.hpp"
 #include "scratch_directory.hpp"
 
 namespace fs = std::filesystem;
@@ -28,7 +28,6 @@ namespace {
 /// A fresh, empty directory per test (dir_), removed afterwards.
 class IoTest : public kinerr::testing::ScratchDirectoryTest {
  protected:
-
   static std::string read(const fs::path& path) {
     std::ifstream in(path, std::ios::binary);
     std::ostringstream contents;

@@ -1,8 +1,8 @@
-// Joint error models (include/kinerr/circle/joint_error.hpp): the wrapped normal in both conventions
-// (docs/conventions.md, "The wrapped Gaussian: eq. 8 contradicts itself") against independent
-// references: numerical quadrature of the pdf, a sum of normal images written here, the empirical
-// characteristic function of seeded samples, and the closed forms exp(-n^2 s^2 / 2) and the
-// paper's eq. 9 exp(-n^2 sigma2).
+// Joint error models (include/kinerr/circle/joint_error.hpp): the wrapped normal in both
+// conventions (docs/conventions.md, "The wrapped Gaussian: eq. 8 contradicts itself") against
+// independent references: numerical quadrature of the pdf, a sum of normal images written here, the
+// empirical characteristic function of seeded samples, and the closed forms exp(-n^2 s^2 / 2) and
+// the paper's eq. 9 exp(-n^2 sigma2).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "kinerr/core/errors.hpp"
 #include "kinerr/circle/joint_error.hpp"
+#include "kinerr/core/errors.hpp"
 #include "kinerr/core/random.hpp"
 #include "test_support.hpp"
 

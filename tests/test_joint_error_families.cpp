@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "kinerr/core/errors.hpp"
 #include "kinerr/circle/joint_error_families.hpp"
+#include "kinerr/core/errors.hpp"
 #include "kinerr/core/random.hpp"
 #include "kinerr/se2/group.hpp"
 #include "test_support.hpp"

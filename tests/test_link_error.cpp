@@ -13,16 +13,16 @@
 #include <vector>
 
 #include "kinerr/app/csv.hpp"
+#include "kinerr/circle/joint_error_families.hpp"
 #include "kinerr/core/errors.hpp"
 #include "kinerr/core/grid.hpp"
-#include "kinerr/circle/joint_error_families.hpp"
 #include "kinerr/se2/chain.hpp"
+#include "kinerr/se2/factorize.hpp"
 #include "kinerr/se2/link_error.hpp"
 #include "kinerr/se2/sampling.hpp"
 #include "kinerr/se2/spectrum.hpp"
 #include "kinerr/se2/synthesis.hpp"
 #include "kinerr/se2/tool_frame.hpp"
-#include "kinerr/se2/factorize.hpp"
 #include "test_support.hpp"
 
 namespace {

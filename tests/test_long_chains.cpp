@@ -12,16 +12,16 @@
 #include <string>
 #include <vector>
 
-#include "kinerr/core/errors.hpp"
-#include "kinerr/core/grid.hpp"
 #include "kinerr/circle/joint_error.hpp"
 #include "kinerr/circle/joint_error_families.hpp"
+#include "kinerr/core/errors.hpp"
+#include "kinerr/core/grid.hpp"
+#include "kinerr/se2/factorize.hpp"
 #include "kinerr/se2/gaussian.hpp"
 #include "kinerr/se2/resolution.hpp"
 #include "kinerr/se2/sampling.hpp"
 #include "kinerr/se2/spectrum.hpp"
 #include "kinerr/se2/synthesis.hpp"
-#include "kinerr/se2/factorize.hpp"
 #include "test_support.hpp"
 
 namespace {

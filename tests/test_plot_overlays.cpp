@@ -8,9 +8,9 @@
 #include <numbers>
 #include <string>
 
+#include "kinerr/app/plot.hpp"
 #include "kinerr/core/errors.hpp"
 #include "kinerr/core/grid.hpp"
-#include "kinerr/app/plot.hpp"
 
 namespace {
 

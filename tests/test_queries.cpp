@@ -11,13 +11,13 @@
 #include <numbers>
 #include <vector>
 
-#include "kinerr/core/errors.hpp"
 #include "kinerr/circle/joint_error_families.hpp"
+#include "kinerr/core/errors.hpp"
 #include "kinerr/se2/chain.hpp"
+#include "kinerr/se2/factorize.hpp"
 #include "kinerr/se2/link_error.hpp"
 #include "kinerr/se2/queries.hpp"
 #include "kinerr/se2/synthesis.hpp"
-#include "kinerr/se2/factorize.hpp"
 #include "test_support.hpp"
 
 namespace {

@@ -15,13 +15,13 @@
 #include <string>
 #include <vector>
 
-#include "kinerr/core/errors.hpp"
 #include "kinerr/circle/joint_error.hpp"
+#include "kinerr/core/errors.hpp"
 #include "kinerr/core/random.hpp"
-#include "kinerr/se2/group.hpp"
 #include "kinerr/se2/chain.hpp"
-#include "kinerr/se2/spectrum.hpp"
 #include "kinerr/se2/factorize.hpp"
+#include "kinerr/se2/group.hpp"
+#include "kinerr/se2/spectrum.hpp"
 #include "test_support.hpp"
 
 namespace {

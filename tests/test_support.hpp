@@ -15,7 +15,8 @@ namespace kinerr::testing {
 /// The project's relative-error metric: ||a - b||_2 / max(||b||_2, tiny), b the reference
 /// (FINUFFT's relerrtwonorm).
 template <typename Derived1, typename Derived2>
-double relative_l2_error(const Eigen::MatrixBase<Derived1>& a, const Eigen::MatrixBase<Derived2>& b) {
+double relative_l2_error(const Eigen::MatrixBase<Derived1>& a,
+                         const Eigen::MatrixBase<Derived2>& b) {
   const double denom = std::max(b.norm(), 1e-300);
   return (a - b).norm() / denom;
 }
@@ -32,9 +33,9 @@ template <typename Derived1, typename Derived2>
                                         const Eigen::MatrixBase<Derived2>& expected,
                                         double tolerance) {
   if (actual.rows() != expected.rows() || actual.cols() != expected.cols())
-    return ::testing::AssertionFailure() << "shapes differ: " << actual.rows() << "x"
-                                         << actual.cols() << " vs " << expected.rows() << "x"
-                                         << expected.cols();
+    return ::testing::AssertionFailure()
+           << "shapes differ: " << actual.rows() << "x" << actual.cols() << " vs "
+           << expected.rows() << "x" << expected.cols();
   const double error = relative_l2_error(actual, expected);
   if (error <= tolerance) return ::testing::AssertionSuccess();
   Eigen::IOFormat fmt(6, 0, ", ", "\n", "[", "]");
@@ -54,8 +55,8 @@ inline ::testing::AssertionResult RelativelyNear(double actual, double expected,
   if (diff <= tolerance * scale) return ::testing::AssertionSuccess();
   std::ostringstream out;
   out.precision(17);
-  out << "actual " << actual << " vs expected " << expected << ": difference " << diff
-      << " > " << tolerance << " * " << scale;
+  out << "actual " << actual << " vs expected " << expected << ": difference " << diff << " > "
+      << tolerance << " * " << scale;
   return ::testing::AssertionFailure() << out.str();
 }
 

@@ -14,8 +14,8 @@
 
 #include "kinerr/app/sweep.hpp"
 #include "kinerr/core/errors.hpp"
-#include "kinerr/se2/queries.hpp"
 #include "kinerr/se2/factorize.hpp"
+#include "kinerr/se2/queries.hpp"
 #include "kinerr/se2/spectrum.hpp"
 
 namespace kinerr {

@@ -15,15 +15,15 @@
 #include <string>
 #include <vector>
 
+#include "kinerr/circle/joint_error.hpp"
 #include "kinerr/core/errors.hpp"
 #include "kinerr/core/grid.hpp"
-#include "kinerr/circle/joint_error.hpp"
 #include "kinerr/core/random.hpp"
-#include "kinerr/se2/group.hpp"
 #include "kinerr/se2/chain.hpp"
+#include "kinerr/se2/factorize.hpp"
+#include "kinerr/se2/group.hpp"
 #include "kinerr/se2/spectrum.hpp"
 #include "kinerr/se2/synthesis.hpp"
-#include "kinerr/se2/factorize.hpp"
 #include "test_support.hpp"
 
 namespace {

@@ -18,9 +18,9 @@
 
 #include "kinerr/app/config.hpp"
 #include "kinerr/app/csv.hpp"
-#include "kinerr/core/errors.hpp"
-#include "kinerr/circle/joint_error_families.hpp"
 #include "kinerr/app/run.hpp"
+#include "kinerr/circle/joint_error_families.hpp"
+#include "kinerr/core/errors.hpp"
 
 namespace {
 

@@ -25,15 +25,15 @@
 
 #include <nlohmann/json.hpp>
 
-#include "kinerr/core/grid.hpp"
 #include "kinerr/app/io.hpp"
 #include "kinerr/app/provenance_json.hpp"
+#include "kinerr/core/grid.hpp"
 #include "kinerr/se2/accuracy.hpp"
 #include "kinerr/se2/exact.hpp"
+#include "kinerr/se2/factorize.hpp"
 #include "kinerr/se2/sampling.hpp"
 #include "kinerr/se2/spectrum.hpp"
 #include "kinerr/se2/synthesis.hpp"
-#include "kinerr/se2/factorize.hpp"
 
 namespace {
 

@@ -2,8 +2,8 @@
 // frames) and the factors they become. Each model class is one bind_*_model() call plus its
 // constructor and accessors, so that a new family is a few lines here and in _core.pyi.
 #include "common.hpp"
-#include "kinerr/core/errors.hpp"
 #include "kinerr/circle/joint_error_families.hpp"
+#include "kinerr/core/errors.hpp"
 #include "kinerr/core/random.hpp"
 #include "kinerr/se2/link_error.hpp"
 #include "kinerr/se2/tool_frame.hpp"

@@ -128,8 +128,9 @@ void bind_fourier(py::module_& m) {
       .def(
           "__repr__",
           [](const RadialQuadrature& q) {
-            return "<kinerr RadialQuadrature " + q.rule + " " + provenance_to_json(q.parameters).dump() + ", " +
-                   std::to_string(q.size()) + " nodes>";
+            return "<kinerr RadialQuadrature " + q.rule + " " +
+                   provenance_to_json(q.parameters).dump() + ", " + std::to_string(q.size()) +
+                   " nodes>";
           },
           "Rule, parameters and size.");
 

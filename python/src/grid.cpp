@@ -2,8 +2,8 @@
 #include <numeric>
 
 #include "common.hpp"
-#include "kinerr/core/errors.hpp"
 #include "kinerr/app/io.hpp"
+#include "kinerr/core/errors.hpp"
 
 namespace kinerr::python {
 

@@ -1,7 +1,7 @@
 // Sampling references: seeded Monte Carlo and the paper's brute-force enumeration, as histograms
 // on the same grids the Fourier method uses.
-#include "common.hpp"
 #include "kinerr/se2/sampling.hpp"
+#include "common.hpp"
 
 namespace kinerr::python {
 

@@ -4,8 +4,8 @@
 #include "common.hpp"
 #include "kinerr/core/errors.hpp"
 #include "kinerr/core/random.hpp"
-#include "kinerr/se2/group.hpp"
 #include "kinerr/se2/factorize.hpp"
+#include "kinerr/se2/group.hpp"
 
 namespace kinerr::python {
 
@@ -184,11 +184,14 @@ void bind_chain(py::module_& m) {
           [](const SE2Link& self) {
             return "SE2Link(length=" + repr_double(self.length) +
                    ", nominal_angle=" + repr_double(self.nominal_angle) + ", joint_error=" +
-                   (self.joint_error ? provenance_to_json(self.joint_error->describe()).dump() : std::string("None")) +
-                   (self.length_error ? ", length_error=" + provenance_to_json(self.length_error->describe()).dump()
+                   (self.joint_error ? provenance_to_json(self.joint_error->describe()).dump()
+                                     : std::string("None")) +
+                   (self.length_error ? ", length_error=" +
+                                            provenance_to_json(self.length_error->describe()).dump()
                                       : std::string()) +
                    (self.end_frame_error
-                        ? ", end_frame_error=" + provenance_to_json(self.end_frame_error->describe()).dump()
+                        ? ", end_frame_error=" +
+                              provenance_to_json(self.end_frame_error->describe()).dump()
                         : std::string()) +
                    ")";
           },
@@ -235,7 +238,9 @@ void bind_chain(py::module_& m) {
           "__len__", [](const SE2Chain& self) { return self.links.size(); }, "Number of links.")
       .def(
           "__repr__",
-          [](const SE2Chain& self) { return "<kinerr SE2Chain " + provenance_to_json(self.describe()).dump() + ">"; },
+          [](const SE2Chain& self) {
+            return "<kinerr SE2Chain " + provenance_to_json(self.describe()).dump() + ">";
+          },
           "The chain's description.");
 
   m.def("paper_chain", &paper_chain, py::arg("sigma2"), py::arg("link_count") = 3,

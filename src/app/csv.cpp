@@ -37,15 +37,18 @@ enum class Cell { number, non_finite, empty, text };
 Cell classify(const std::string& cell, double& value) {
   if (cell.empty()) return Cell::empty;
   std::string lower = cell;
-  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   const std::string unsigned_part = lower[0] == '+' || lower[0] == '-' ? lower.substr(1) : lower;
-  if (unsigned_part == "nan" || unsigned_part == "inf" || unsigned_part == "infinity") return Cell::non_finite;
+  if (unsigned_part == "nan" || unsigned_part == "inf" || unsigned_part == "infinity")
+    return Cell::non_finite;
   std::istringstream in(cell);
   in.imbue(std::locale::classic());
   value = 0.0;
   if (!(in >> value)) {
     // num_get stores +-max on overflow: a number, but not a double.
-    if (std::abs(value) == std::numeric_limits<double>::max() && (in.clear(), (in >> std::ws).eof()))
+    if (std::abs(value) == std::numeric_limits<double>::max() &&
+        (in.clear(), (in >> std::ws).eof()))
       return Cell::non_finite;
     return Cell::text;
   }
@@ -74,7 +77,8 @@ CsvTable parse_csv(const std::string& text, const std::string& source, const std
   bool first = true;
   while (std::getline(in, line)) {
     ++number;
-    if (number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a UTF-8 byte order mark
+    if (number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0)
+      line.erase(0, 3);  // a UTF-8 byte order mark
     const std::string content = trim(line);
     if (content.empty() || content[0] == '#') continue;
     const auto cells = split(content);
@@ -85,22 +89,28 @@ CsvTable parse_csv(const std::string& text, const std::string& source, const std
     const bool has_text = std::find(kinds.begin(), kinds.end(), Cell::text) != kinds.end();
     if (first && has_text) {  // a header of column names
       for (std::size_t j = 0; j < cells.size(); ++j) {
-        if (cells[j].empty()) throw InvalidInput(field, where + ": header column " + std::to_string(j + 1) + " has no name");
+        if (cells[j].empty())
+          throw InvalidInput(field,
+                             where + ": header column " + std::to_string(j + 1) + " has no name");
         for (std::size_t k = 0; k < j; ++k)
-          if (cells[k] == cells[j]) throw InvalidInput(field, where + ": header names column '" + cells[j] + "' twice");
+          if (cells[k] == cells[j])
+            throw InvalidInput(field, where + ": header names column '" + cells[j] + "' twice");
       }
       table.header = cells;
       first = false;
       continue;
     }
     const auto column_name = [&](std::size_t j) {
-      return "column " + std::to_string(j + 1) + (j < table.header.size() ? " ('" + table.header[j] + "')" : std::string());
+      return "column " + std::to_string(j + 1) +
+             (j < table.header.size() ? " ('" + table.header[j] + "')" : std::string());
     };
     for (std::size_t j = 0; j < cells.size(); ++j) {
       if (kinds[j] == Cell::text || kinds[j] == Cell::empty)
-        throw InvalidInput(field, where + ": every cell must be a number, " + column_name(j) + " holds '" + cells[j] + "'");
+        throw InvalidInput(field, where + ": every cell must be a number, " + column_name(j) +
+                                      " holds '" + cells[j] + "'");
       if (kinds[j] == Cell::non_finite)
-        throw InvalidInput(field, where + ": values must be finite, " + column_name(j) + " holds '" + cells[j] + "'");
+        throw InvalidInput(field, where + ": values must be finite, " + column_name(j) +
+                                      " holds '" + cells[j] + "'");
     }
     const std::size_t expected = !table.rows.empty()     ? table.rows.front().size()
                                  : !table.header.empty() ? table.header.size()
@@ -118,7 +128,8 @@ CsvTable parse_csv(const std::string& text, const std::string& source, const std
 
 CsvTable read_csv(const std::filesystem::path& path, const std::string& field) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InvalidInput(field, path.string() + " is a directory, not a file");
+  if (std::filesystem::is_directory(path, ec))
+    throw InvalidInput(field, path.string() + " is a directory, not a file");
   // Only regular files, read up to a bound: /dev/zero or a FIFO named in a configuration would
   // fill the memory or block (a fuzzing finding, tests/data/fuzz_regressions/).
   if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
@@ -130,7 +141,8 @@ CsvTable read_csv(const std::filesystem::path& path, const std::string& field) {
   while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
     text.append(buffer, static_cast<std::size_t>(in.gcount()));
     if (text.size() > kMaxCsvBytes)
-      throw InvalidInput(field, path.string() + " is larger than " + std::to_string(kMaxCsvBytes >> 20) + " MiB");
+      throw InvalidInput(
+          field, path.string() + " is larger than " + std::to_string(kMaxCsvBytes >> 20) + " MiB");
   }
   return parse_csv(text, path.string(), field);
 }

@@ -64,10 +64,10 @@ SE2SpectrumPlan FourierSetup::plan(int threads) const {
 
 Provenance FourierSetup::describe() const {
   Provenance j{{"mode", to_string(mode)},
-                   {"decided_by", field},
-                   {"frame", tool_frame ? "tool" : "base"},
-                   {"band_limit", band_limit},
-                   {"p_grid", quadrature.parameters}};
+               {"decided_by", field},
+               {"frame", tool_frame ? "tool" : "base"},
+               {"band_limit", band_limit},
+               {"p_grid", quadrature.parameters}};
   if (resolution) j["resolution"] = resolution->rationale;
   if (accurate) j["accurate_path"] = accurate->describe();
   return j;

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "kinerr/circle/angle.hpp"
 #include "kinerr/core/errors.hpp"
 #include "kinerr/core/quadrature.hpp"
-#include "kinerr/circle/angle.hpp"
 
 namespace kinerr {
 

@@ -6,8 +6,8 @@
 #include <limits>
 #include <numbers>
 
-#include "kinerr/core/errors.hpp"
 #include "kinerr/circle/angle.hpp"
+#include "kinerr/core/errors.hpp"
 
 namespace kinerr {
 

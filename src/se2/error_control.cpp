@@ -234,9 +234,9 @@ ControlledPosition controlled_position(const SE2Chain& chain, double tolerance, 
 }
 
 Provenance accurate_position_densities(const SE2Chain& chain, int band_limit,
-                                           const FourierAccuracySpec& spec,
-                                           const std::map<std::string, GridDensity>& grids,
-                                           std::map<std::string, GridDensity>& out) {
+                                       const FourierAccuracySpec& spec,
+                                       const std::map<std::string, GridDensity>& grids,
+                                       std::map<std::string, GridDensity>& out) {
   Provenance summary;
   std::shared_ptr<const SE2AccuratePosition> density;
   std::shared_ptr<const SE2ExactDensity> exact;

@@ -528,7 +528,8 @@ GridDensity SE2ExactDensity::cell_averages(const GridDensity& grid, int points_p
       const double du = u - u_centre;
       if (std::abs(du) >= outer) continue;
       const double half_outer = std::sqrt((outer - du) * (outer + du));
-      const double lo = std::max(v0, v_centre - half_outer), hi = std::min(v1, v_centre + half_outer);
+      const double lo = std::max(v0, v_centre - half_outer),
+                   hi = std::min(v1, v_centre + half_outer);
       double integral = inner_integral(u, lo, hi);
       if (std::abs(du) < inner) {  // the annulus' hole: |v - v_centre| < half_inner
         const double half_inner = std::sqrt((inner - du) * (inner + du));
@@ -559,11 +560,12 @@ GridDensity SE2ExactDensity::cell_averages(const GridDensity& grid, int points_p
                  std::to_string(points_per_axis) + " Gauss-Legendre; " +
                  std::to_string(kSingularCellNodes) + " x " + std::to_string(kSingularCellNodes) +
                  " clipped to the support on singular circles)";
-  out.parameters["exact"] = {{"relative_tolerance", options_.relative_tolerance},
-                             {"canonical_chain", canonical_.describe()},
-                             {"cell_rule", "tensor Gauss-Legendre; iterated, clipped to the support, on singular circles"},
-                             {"points_per_axis", points_per_axis},
-                             {"singular_cell_nodes", kSingularCellNodes}};
+  out.parameters["exact"] = {
+      {"relative_tolerance", options_.relative_tolerance},
+      {"canonical_chain", canonical_.describe()},
+      {"cell_rule", "tensor Gauss-Legendre; iterated, clipped to the support, on singular circles"},
+      {"points_per_axis", points_per_axis},
+      {"singular_cell_nodes", kSingularCellNodes}};
   return out;
 }
 

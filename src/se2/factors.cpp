@@ -8,10 +8,10 @@
 #include <numbers>
 #include <sstream>
 
+#include "core/simd_kernels.hpp"
 #include "kinerr/core/errors.hpp"
 #include "kinerr/se2/lie.hpp"
 #include "kinerr/se2/spectrum.hpp"
-#include "core/simd_kernels.hpp"
 
 namespace kinerr {
 

@@ -11,11 +11,11 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
+#include "core/parallel_for.hpp"
 #include "kinerr/core/errors.hpp"
+#include "kinerr/core/parallel.hpp"
 #include "kinerr/core/quadrature.hpp"
 #include "kinerr/se2/factorize.hpp"
-#include "kinerr/core/parallel.hpp"
-#include "core/parallel_for.hpp"
 
 namespace kinerr {
 

@@ -6,13 +6,13 @@
 #include <mutex>
 #include <numbers>
 
-#include "kinerr/core/bessel.hpp"
-#include "kinerr/core/errors.hpp"
 #include "kinerr/circle/joint_error.hpp"
 #include "kinerr/circle/joint_error_families.hpp"
+#include "kinerr/core/bessel.hpp"
+#include "kinerr/core/errors.hpp"
 #include "kinerr/se2/chain.hpp"
-#include "kinerr/se2/spectrum.hpp"
 #include "kinerr/se2/factors.hpp"
+#include "kinerr/se2/spectrum.hpp"
 
 namespace kinerr {
 

@@ -8,10 +8,10 @@
 #include <unordered_map>
 
 #include "core/i_power.hpp"
+#include "core/parallel_for.hpp"
 #include "kinerr/core/errors.hpp"
 #include "kinerr/core/parallel.hpp"
 #include "kinerr/core/quadrature.hpp"
-#include "core/parallel_for.hpp"
 
 namespace kinerr {
 

@@ -5,9 +5,9 @@
 #include <numbers>
 
 #include "core/i_power.hpp"
-#include "kinerr/core/errors.hpp"
 #include "core/parallel_for.hpp"
 #include "core/simd_kernels.hpp"
+#include "kinerr/core/errors.hpp"
 
 namespace kinerr {
 

@@ -6,8 +6,8 @@
 #include <mutex>
 #include <numbers>
 
-#include "kinerr/core/errors.hpp"
 #include "kinerr/circle/joint_error_families.hpp"
+#include "kinerr/core/errors.hpp"
 #include "kinerr/se2/spectrum.hpp"
 
 namespace kinerr {

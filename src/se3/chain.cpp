@@ -190,8 +190,7 @@ void SE3Chain::set_q(std::span<const double> q) {
 Provenance SE3Chain::describe() const {
   Provenance js = Provenance::array();
   for (const SE3Joint& j : joints) {
-    Provenance d{
-        {"name", j.name}, {"type", to_string(j.type)}, {"q", j.q}, {"offset", j.offset}};
+    Provenance d{{"name", j.name}, {"type", to_string(j.type)}, {"q", j.q}, {"offset", j.offset}};
     if (j.angle_error) d["joint_error"] = j.angle_error->describe();
     if (j.length_error) d["joint_error"] = j.length_error->describe();
     if (j.link_error) d["link_error"] = j.link_error->describe();

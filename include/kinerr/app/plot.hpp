@@ -38,8 +38,8 @@ struct DensityPanel {
 
 struct DensityFigure {
   std::string title;
-  std::vector<DensityPanel> panels;    ///< drawn left to right
-  std::vector<CircleOverlay> circles;  ///< drawn on every panel
+  std::vector<DensityPanel> panels;        ///< drawn left to right
+  std::vector<CircleOverlay> circles;      ///< drawn on every panel
   std::vector<ContourOverlay> contours;    ///< drawn on every panel (marching squares)
   std::vector<PolylineOverlay> polylines;  ///< drawn on every panel, over the contours
   std::string length_unit = "m";

@@ -22,10 +22,10 @@
 
 #include "kinerr/core/provenance.hpp"
 
-#include "kinerr/core/grid.hpp"
 #include "kinerr/circle/joint_error.hpp"
-#include "kinerr/se2/group.hpp"
+#include "kinerr/core/grid.hpp"
 #include "kinerr/se2/chain.hpp"
+#include "kinerr/se2/group.hpp"
 
 namespace kinerr {
 
@@ -103,7 +103,8 @@ class SE2ExactDensity {
   /// and Monte Carlo histograms estimate (docs/conventions.md §15, "Cell averages"): the tensor
   /// Gauss-Legendre rule with `points_per_axis` nodes per axis where the density is smooth; in
   /// cells that a singular circle crosses (the jumps at the support's edges, the fold circles) an
-  /// iterated kSingularCellNodes-point rule whose ranges are clipped to the support annulus. Sets method "exact" and sampling "cell averages ...".
+  /// iterated kSingularCellNodes-point rule whose ranges are clipped to the support annulus. Sets
+  /// method "exact" and sampling "cell averages ...".
   /// @throws InvalidInput ("grid") for another grid kind, ("points_per_axis") outside [1, 16].
   GridDensity cell_averages(const GridDensity& grid, int points_per_axis) const;
 

@@ -11,10 +11,10 @@
 
 #include <Eigen/Core>
 
-#include "kinerr/core/grid.hpp"
 #include "kinerr/circle/joint_error.hpp"
-#include "kinerr/se2/group.hpp"
+#include "kinerr/core/grid.hpp"
 #include "kinerr/se2/chain.hpp"
+#include "kinerr/se2/group.hpp"
 #include "kinerr/se2/lie.hpp"
 
 namespace kinerr {

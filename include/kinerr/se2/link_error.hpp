@@ -25,8 +25,8 @@
 
 #include "kinerr/circle/line_error.hpp"
 #include "kinerr/core/random.hpp"
-#include "kinerr/se2/group.hpp"
 #include "kinerr/se2/chain.hpp"
+#include "kinerr/se2/group.hpp"
 #include "kinerr/se2/link_error_models.hpp"
 
 namespace kinerr {

@@ -31,8 +31,8 @@
 #include "kinerr/core/provenance.hpp"
 
 #include "kinerr/core/grid.hpp"
-#include "kinerr/se2/group.hpp"
 #include "kinerr/se2/chain.hpp"
+#include "kinerr/se2/group.hpp"
 #include "kinerr/se2/sampling.hpp"
 #include "kinerr/se2/spectrum.hpp"
 
@@ -177,7 +177,7 @@ struct ReportUnits {
 
 /// The answers (and, if given, the Monte Carlo estimates with z = (Fourier - MC) / SE) as JSON.
 Provenance describe_queries(const QuerySpec& spec, const QueryAnswers& answers,
-                               const QueryMonteCarlo* mc, const ReportUnits& units);
+                            const QueryMonteCarlo* mc, const ReportUnits& units);
 /// A short table of the same.
 std::string format_queries(const QuerySpec& spec, const QueryAnswers& answers,
                            const QueryMonteCarlo* mc, const ReportUnits& units);

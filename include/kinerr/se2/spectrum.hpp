@@ -16,8 +16,8 @@
 #include "kinerr/core/provenance.hpp"
 
 #include "kinerr/core/bessel.hpp"
-#include "kinerr/se2/group.hpp"
 #include "kinerr/se2/chain.hpp"
+#include "kinerr/se2/group.hpp"
 
 namespace kinerr {
 

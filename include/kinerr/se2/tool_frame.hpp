@@ -20,8 +20,8 @@
 #include <vector>
 
 #include "kinerr/circle/joint_error.hpp"
-#include "kinerr/se2/group.hpp"
 #include "kinerr/se2/chain.hpp"
+#include "kinerr/se2/group.hpp"
 #include "kinerr/se2/link_error.hpp"
 
 namespace kinerr {
