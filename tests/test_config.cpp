@@ -130,7 +130,7 @@ queries: {eps: [0.1, 0.2], delta: 0.05, target: {x: 100}}
       dynamic_cast<const kinerr::EmpiricalAngleError*>(c.chain.links[2].joint_error.get());
   ASSERT_NE(empirical, nullptr);
   EXPECT_NEAR(empirical->bandwidth(), 0.004 * deg, 1e-15);
-  EXPECT_EQ(c.fourier_spec.frame, "tool");
+  EXPECT_EQ(c.fourier_spec.frame, kinerr::Frame::tool);
   ASSERT_TRUE(c.orientation->range.has_value());
   EXPECT_NEAR(c.orientation->range->first, 100 * deg, 1e-15);
   ASSERT_TRUE(c.queries.has_value());

@@ -182,13 +182,14 @@ bool all_finite(const RunResult& r) {
 
 bool has_warning(const std::vector<ResolutionFinding>& findings, const std::string& check = "") {
   return std::any_of(findings.begin(), findings.end(), [&](const ResolutionFinding& f) {
-    return f.severity != FindingSeverity::note && (check.empty() || f.check == check);
+    return f.severity != FindingSeverity::note && (check.empty() || to_string(f.check) == check);
   });
 }
 
 std::string describe(const std::vector<ResolutionFinding>& findings) {
   std::string out;
-  for (const auto& f : findings) out += "\n  " + f.check + " " + f.to_string();
+  for (const auto& f : findings)
+    out += "\n  " + std::string(to_string(f.check)) + " " + f.to_string();
   return out;
 }
 

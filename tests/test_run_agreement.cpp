@@ -66,7 +66,7 @@ TEST(RunAgreement, CrossCheckFlagsDisagreement) {
   EXPECT_FALSE(warned.cross_check->agrees());
   bool named = false;
   for (const auto& f : warned.findings)
-    if (f.check == "cross_check") {
+    if (f.check == kinerr::FindingCheck::cross_check) {
       EXPECT_EQ(f.severity, FindingSeverity::error);
       named |= f.message.find("P(|x - x0| < 0.05)") != std::string::npos;
     }

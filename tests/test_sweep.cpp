@@ -117,7 +117,7 @@ TEST_P(SweepMonteCarlo, PerPoseAnswersAgree) {
   text.replace(text.find("hdr: []"), 7, "hdr: [], delta: [20]");
   text.replace(text.find("fourier:\n"), 9, std::string("fourier:\n  frame: ") + GetParam() + "\n");
   const auto config = parse_sweep_config(text, "t");
-  ASSERT_EQ(config.run.fourier_spec.frame, GetParam());
+  ASSERT_STREQ(to_string(config.run.fourier_spec.frame), GetParam());
   const auto table = run_sweep(config, shard_range(config.sweep.poses.size(), 1, 1));
   ASSERT_EQ(table.rows, 4u);
   MonteCarloOptions mc;

@@ -107,15 +107,14 @@ const std::map<std::string, std::function<void(kinerr::RunConfig&)>>& api_edits(
        }},
       {"negative threads", [](kinerr::RunConfig& c) { c.threads = -1; }},
       {"huge band limit", [](kinerr::RunConfig& c) { c.fourier_spec.band_limit = 100000; }},
-      {"unknown frame", [](kinerr::RunConfig& c) { c.fourier_spec.frame = "world"; }},
       {"tool frame full grid",
        [](kinerr::RunConfig& c) {
-         c.fourier_spec.frame = "tool";
+         c.fourier_spec.frame = kinerr::Frame::tool;
          c.full = kinerr::FullGridSpec{};
        }},
       {"tool frame accurate",
        [](kinerr::RunConfig& c) {
-         c.fourier_spec.frame = "tool";
+         c.fourier_spec.frame = kinerr::Frame::tool;
          c.fourier_spec.accuracy.p_max = 10.0;
        }},
       {"queries without fourier",
@@ -255,7 +254,6 @@ const Rule kRules[] = {
     {"V-api-grid", Source::api, "inf extent", "polar.r_max", "must be finite and > 0"},
     {"V-api-threads", Source::api, "negative threads", "threads", "must lie in [0, 4096]"},
     {"V-api-band-limit", Source::api, "huge band limit", "fourier_spec.band_limit", "must lie in [0, 512]"},
-    {"V-api-frame", Source::api, "unknown frame", "fourier_spec.frame", "must be 'base' or 'tool'"},
     {"V-api-frame", Source::api, "tool frame full grid", "full", "not available with fourier.frame: tool"},
     {"V-api-frame", Source::api, "tool frame accurate", "fourier_spec.accuracy", "not with frame 'tool'"},
     {"V-api-queries-fourier", Source::api, "queries without fourier", "queries", "enable fourier"},

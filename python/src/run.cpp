@@ -3,6 +3,7 @@
 #include "common.hpp"
 #include "kinerr/app/config.hpp"
 #include "kinerr/app/output_set.hpp"
+#include "kinerr/core/errors.hpp"
 
 namespace kinerr::python {
 
@@ -89,8 +90,14 @@ void bind_run(py::module_& m) {
            "Band limit M and p-grid rule, or a tolerance from which the run chooses both.")
       .def_readwrite("band_limit", &FourierSpec::band_limit, "M: |m|, |n| <= M.")
       .def_readwrite("quadrature", &FourierSpec::quadrature, "The p-grid rule.")
-      .def_readwrite("frame", &FourierSpec::frame,
-                     "fourier.frame: 'base' or 'tool' (the error in the nominal tool frame).")
+      .def_property(
+          "frame", [](const FourierSpec& s) { return std::string(to_string(s.frame)); },
+          [](FourierSpec& s, const std::string& name) {
+            if (name != "base" && name != "tool")
+              throw InvalidInput("fourier_spec.frame", "must be 'base' or 'tool'");
+            s.frame = name == "tool" ? Frame::tool : Frame::base;
+          },
+          "fourier.frame: 'base' or 'tool' (the error in the nominal tool frame).")
       .def_readwrite("unresolved_error", &FourierSpec::unresolved_error,
                      "fourier.unresolved: True ('error') refuses a run the resolution assessment "
                      "warns about; False ('warn') reports it.")

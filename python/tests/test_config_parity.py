@@ -436,6 +436,8 @@ def test_run_config_members_hold_what_the_objects_set():
     assert c.queries.hdr_probabilities == [] and c.queries.hdr_grid_count == 33
     assert (c.limits.max_memory_bytes, c.limits.max_seconds) == (2e9, 60.0)
     assert c.orientation.range == (-math.pi / 2, math.pi / 2)
-    c.fourier_spec.frame = "sideways"  # the C++ rules still apply to a struct edited in Python
     with pytest.raises(kinerr.InvalidInput, match="fourier_spec.frame"):
+        c.fourier_spec.frame = "sideways"  # a struct edited in Python refuses an unknown frame
+    c.fourier_spec.frame = "tool"  # the C++ rules still apply: no accurate path in the tool frame
+    with pytest.raises(kinerr.InvalidInput, match="fourier_spec.accuracy"):
         kinerr.execute_run(c)

@@ -218,7 +218,7 @@ AllocateConfig parse_allocate_config(const std::string& yaml_text, const std::st
     if (config.run.fourier_spec.resolution_tolerance)
       throw ConfigError(source, "fourier.resolution",
                         "allocation shares one plan: give band_limit and p_grid");
-    if (config.run.fourier_spec.frame != "base")
+    if (config.run.fourier_spec.frame != Frame::base)
       throw ConfigError(source, "fourier.frame", "allocation computes in the base frame only");
     std::vector<double> angles;
     for (const auto& link : config.run.chain.links) angles.push_back(link.nominal_angle);

@@ -191,11 +191,9 @@ void validate_run_config(const RunConfig& c) {
   f.quadrature.validate();
   if (f.resolution_tolerance && !(*f.resolution_tolerance > 0.0 && *f.resolution_tolerance < 0.1))
     throw InvalidInput("fourier_spec.resolution_tolerance", "must lie in (0, 0.1)");
-  if (f.frame != "base" && f.frame != "tool")
-    throw InvalidInput("fourier_spec.frame", "must be 'base' or 'tool'");
-  if (f.frame == "tool" && c.full)
+  if (f.frame == Frame::tool && c.full)
     throw InvalidInput("full", "the full density is not available with fourier.frame: tool");
-  if (f.frame == "tool" && f.accuracy.accurate())
+  if (f.frame == Frame::tool && f.accuracy.accurate())
     throw InvalidInput("fourier_spec.accuracy",
                        "tolerance and p_max work in the base frame: not with frame 'tool'");
   if (f.accuracy.tolerance && !(*f.accuracy.tolerance >= 1e-10 && *f.accuracy.tolerance <= 0.5))
@@ -250,7 +248,8 @@ RunConfig parse_run_config(const YAML::Node& root, const std::string& source) {
       config.fourier_spec.unresolved_error =
           f.child("unresolved").choice({"warn", "error"}) == "error";
     if (f.child("frame").present())
-      config.fourier_spec.frame = f.child("frame").choice({"base", "tool"});
+      config.fourier_spec.frame =
+          f.child("frame").choice({"base", "tool"}) == "tool" ? Frame::tool : Frame::base;
     if (const Field r = f.child("resolution"); r.present()) {
       if (f.child("band_limit").present() || f.child("p_grid").present())
         r.fail("chooses band_limit and p_grid itself; give neither with it");
@@ -272,7 +271,7 @@ RunConfig parse_run_config(const YAML::Node& root, const std::string& source) {
     parse_fourier_accuracy(f, config.fourier_spec);
     // The accurate path (tolerance, p_max) computes in the base frame; the tool frame would drop
     // it.
-    if (config.fourier_spec.frame == "tool")
+    if (config.fourier_spec.frame == Frame::tool)
       for (const char* key : {"tolerance", "p_max"})
         if (f.child(key).present())
           f.child(key).fail("works in the base frame: not with fourier.frame: tool");
@@ -407,7 +406,7 @@ RunConfig parse_run_config(const YAML::Node& root, const std::string& source) {
     if (q.child("moments").present()) spec.moments = q.child("moments").boolean();
     config.queries = spec;
   }
-  if (config.fourier_spec.frame == "tool" && config.full)
+  if (config.fourier_spec.frame == Frame::tool && config.full)
     grids.child("full").fail("the full density is not available with fourier.frame: tool");
 
   if (const Field o = top.child("outputs"); o.present()) {

@@ -59,7 +59,8 @@ std::vector<ResolutionFinding> CrossCheck::findings() const {
            : "Fourier disagrees with " + c.reference + ": " + c.quantity.substr(field.size() + 2) +
                  " = " + number(c.fourier) + " against " + number(c.reference_value) + " (|z| " +
                  number(c.statistic) + " > " + number(c.limit) + ")";
-    out.push_back({field, "cross_check", FindingSeverity::error, message, c.statistic, c.limit});
+    out.push_back(
+        {field, FindingCheck::cross_check, FindingSeverity::error, message, c.statistic, c.limit});
   }
   return out;
 }

@@ -36,8 +36,8 @@ RadialQuadrature consumer_rule(const RunConfig& config, const PoseModel& model,
 /// fix): the band limits and the p-grid's cut-off and aliasing.
 bool raisable(const ResolutionFinding& f) {
   return f.severity != FindingSeverity::note &&
-         (f.check == "position_band" || f.check == "orientation_band" || f.check == "p_max" ||
-          f.check == "p_grid_aliasing");
+         (f.check == FindingCheck::position_band || f.check == FindingCheck::orientation_band ||
+          f.check == FindingCheck::p_max || f.check == FindingCheck::p_grid_aliasing);
 }
 
 }  // namespace
@@ -65,7 +65,7 @@ SE2SpectrumPlan FourierSetup::plan(int threads) const {
 Provenance FourierSetup::describe() const {
   Provenance j{{"mode", to_string(mode)},
                {"decided_by", field},
-               {"frame", tool_frame ? "tool" : "base"},
+               {"frame", to_string(frame)},
                {"band_limit", band_limit},
                {"p_grid", quadrature.parameters}};
   if (resolution) j["resolution"] = resolution->rationale;
@@ -89,17 +89,18 @@ FourierSetup resolve_fourier(const RunConfig& config) {
   const FourierSpec& spec = config.fourier_spec;
   const FourierAccuracySpec& acc = spec.accuracy;
   FourierSetup s;
-  s.tool_frame = spec.frame == "tool";
-  s.model = s.tool_frame ? tool_frame_model(config.chain) : base_frame_model(config.chain);
+  s.frame = spec.frame;
+  const bool tool_frame = s.frame == Frame::tool;
+  s.model = tool_frame ? tool_frame_model(config.chain) : base_frame_model(config.chain);
   s.nonnegative = acc.nonnegative;
   s.band_limit = spec.band_limit;
   s.quadrature = spec.quadrature;
-  if (acc.tolerance && !s.tool_frame) {
+  if (acc.tolerance && !tool_frame) {
     s.mode = FourierMode::tolerance;
     s.field = "fourier.tolerance";
     return s;  // apply_error_control() decides
   }
-  if (acc.p_max && !s.tool_frame) {
+  if (acc.p_max && !tool_frame) {
     s.mode = FourierMode::p_max;
     s.field = "fourier.p_max";
     AccuracyOptions o;
@@ -146,9 +147,9 @@ FourierSetup raise_resolution(FourierSetup s, const RunConfig& config,
     if (open.empty()) break;
     bool band = false, cutoff = false, alias = false;
     for (const auto& f : open) {
-      band |= f.check == "position_band" || f.check == "orientation_band";
-      cutoff |= f.check == "p_max";
-      alias |= f.check == "p_grid_aliasing";
+      band |= f.check == FindingCheck::position_band || f.check == FindingCheck::orientation_band;
+      cutoff |= f.check == FindingCheck::p_max;
+      alias |= f.check == FindingCheck::p_grid_aliasing;
     }
     Resolution next = r;
     const double p_max = r.quadrature.pmax();
@@ -194,7 +195,7 @@ AssessmentOptions run_assessment_options(const RunConfig& config, const FourierS
     a.p_max = -1.0;  // error control has its estimate
   else if (setup.accurate)
     a.p_max = setup.accurate->p_max;
-  if (!setup.tool_frame && !accurate && grids.count("cartesian")) {
+  if (setup.frame == Frame::base && !accurate && grids.count("cartesian")) {
     const auto& g = grids.at("cartesian");
     double r = 1e-9;
     const Axis &x = g.axes[0], &y = g.axes[1];

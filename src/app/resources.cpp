@@ -160,7 +160,7 @@ class Estimator {
     for (const SE2Link& link : config.chain.links)
       normal += dynamic_cast<const WrappedNormal*>(link.joint_error.get()) ? 1 : 0;
     // fourier.frame: tool multiplies the error factors in the nominal tool frame.
-    spectrum_factors_ = config.fourier && config.fourier_spec.frame == "tool"
+    spectrum_factors_ = config.fourier && config.fourier_spec.frame == Frame::tool
                             ? tool_frame_model(config.chain).factors
                             : factors_;
     for (const auto& f : factors_) random_ += f->deterministic() ? 0 : 1;
@@ -221,7 +221,7 @@ class Estimator {
     double nodes = static_cast<double>(spec.quadrature.size());
     double p_max = spec.quadrature.size() ? spec.quadrature.pmax() : 0.0;
     std::string resolution_field = "fourier.p_grid";
-    const bool accurate = spec.accuracy.accurate() && spec.frame != "tool";
+    const bool accurate = spec.accuracy.accurate() && spec.frame != Frame::tool;
     if (spec.resolution_tolerance) {
       resolution_field = "fourier.resolution";
       if (chosen_) {
@@ -332,7 +332,7 @@ class Estimator {
             2.0 * hdr * hdr * (k_.query_point + 16.0 * m1 * k_.synthesis_madd));
     if (!q.delta.empty() && !q.eps.empty()) {
       const double frequencies =
-          config_.fourier_spec.frame == "tool"
+          config_.fourier_spec.frame == Frame::tool
               ? std::min(kToolFrequencies, static_cast<double>(q.max_frequencies))
               : m1;
       add("fourier_queries", "queries.delta",

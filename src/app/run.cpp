@@ -78,7 +78,7 @@ Provenance fourier_error_estimate(const RunResult& result) {
 void report_findings(RunResult& result, const std::vector<ResolutionFinding>& findings,
                      bool refuse_warnings) {
   for (const auto& f : findings) {
-    if (f.check == "radial_table" && f.severity == FindingSeverity::error)
+    if (f.check == FindingCheck::radial_table && f.severity == FindingSeverity::error)
       throw ResourceLimit(f.field + ": " + f.message);
     if (f.severity == FindingSeverity::error ||
         (refuse_warnings && f.severity == FindingSeverity::warning))
@@ -184,11 +184,11 @@ std::map<std::string, GridDensity> fourier_densities(
   std::map<std::string, GridDensity> out;
   const PoseModel& model = setup.model;
   const auto factors = factorize(config.chain);
-  if (setup.tool_frame) model_densities(plan, model, grids, out);
-  if (!setup.tool_frame && setup.accurate) {
+  if (setup.frame == Frame::tool) model_densities(plan, model, grids, out);
+  if (setup.frame == Frame::base && setup.accurate) {
     // fourier.tolerance / p_max: the accurate position path (se2/accuracy.hpp).
     accurate_densities(setup, grids, out);
-  } else if (!setup.tool_frame && (grids.count("polar") || grids.count("cartesian"))) {
+  } else if (setup.frame == Frame::base && (grids.count("polar") || grids.count("cartesian"))) {
     const Eigen::MatrixXcd row = plan.position_row(factors);
     if (grids.count("polar"))
       out["polar"] = SE2PolarSynthesis(plan, grids.at("polar")).execute(row);
@@ -201,10 +201,10 @@ std::map<std::string, GridDensity> fourier_densities(
           {"step_times_p_max", SE2RadialTable::kStepTimesPmax}};
     }
   }
-  if (!setup.tool_frame && grids.count("orientation"))
+  if (setup.frame == Frame::base && grids.count("orientation"))
     out["orientation"] =
         orientation_marginal(plan.orientation_coefficients(factors), grids.at("orientation"));
-  if (!setup.tool_frame && grids.count("full"))
+  if (setup.frame == Frame::base && grids.count("full"))
     out["full"] = full_density(plan, plan.full_spectrum(factors), grids.at("full"));
   if (setup.nonnegative && !setup.accurate)
     for (const char* name : {"cartesian", "polar"})
@@ -297,7 +297,7 @@ void fourier_stage(const RunConfig& config, const FourierSetup& setup,
   }
   if (setup.control && !setup.control->reached)
     report_findings(result,
-                    {{"fourier.tolerance", "error_estimate", FindingSeverity::warning,
+                    {{"fourier.tolerance", FindingCheck::error_estimate, FindingSeverity::warning,
                       "the error estimate " + std::to_string(setup.control->error_estimate) +
                           " does not reach the tolerance",
                       setup.control->error_estimate, *config.fourier_spec.accuracy.tolerance}},
@@ -306,7 +306,8 @@ void fourier_stage(const RunConfig& config, const FourierSetup& setup,
   for (const auto& [name, density] : out) {
     expect_unit_mass[name] = true;
     for (const auto& f : result.findings)
-      if (f.field == "grids." + name && f.check == "grid_extent") expect_unit_mass[name] = false;
+      if (f.field == "grids." + name && f.check == FindingCheck::grid_extent)
+        expect_unit_mass[name] = false;
   }
   report_findings(result, assess_densities(out, expect_unit_mass, assessment), refuse);
   if (!result.findings.empty()) {
@@ -324,7 +325,8 @@ void fourier_stage(const RunConfig& config, const FourierSetup& setup,
     const auto queries_start = Clock::now();
     result.queries = answer_queries(plan, model, *config.queries);
     for (const std::string& w : result.queries->warnings)
-      report_findings(result, {{"queries", "queries", FindingSeverity::warning, w, 0.0, 0.0}},
+      report_findings(result,
+                      {{"queries", FindingCheck::queries, FindingSeverity::warning, w, 0.0, 0.0}},
                       refuse);
     result.seconds["fourier_queries"] = seconds_since(queries_start);
   }

@@ -226,7 +226,7 @@ SweepConfig parse_sweep_config(const YAML::Node& root, const std::string& source
     throw ConfigError(
         source, "fourier.resolution",
         "a sweep shares one plan: give band_limit and p_grid (the resolution of the longest pose)");
-  if (config.run.fourier_spec.frame != "base")  // not checked against Monte Carlo in a sweep
+  if (config.run.fourier_spec.frame != Frame::base)  // not checked against Monte Carlo in a sweep
     throw ConfigError(source, "fourier.frame", "a sweep computes in the base frame only");
   config.sweep = parse_sweep_section(Field(sweep, "sweep", &source, Field::Lines::omit), config.run,
                                      directory);

@@ -27,9 +27,9 @@ std::string fmt(double v) {
   return s.str();
 }
 
-ResolutionFinding finding(std::string field, std::string check, FindingSeverity severity,
+ResolutionFinding finding(std::string field, FindingCheck check, FindingSeverity severity,
                           std::string message, double value, double limit) {
-  return {std::move(field), std::move(check), severity, std::move(message), value, limit};
+  return {std::move(field), check, severity, std::move(message), value, limit};
 }
 
 /// Position rows at single nodes p (one plan per node set), band limit M.
@@ -70,9 +70,47 @@ const char* to_string(FindingSeverity severity) {
   return "?";
 }
 
+const char* to_string(FindingCheck check) {
+  switch (check) {
+    case FindingCheck::orientation_band:
+      return "orientation_band";
+    case FindingCheck::position_band:
+      return "position_band";
+    case FindingCheck::p_max:
+      return "p_max";
+    case FindingCheck::p_grid_aliasing:
+      return "p_grid_aliasing";
+    case FindingCheck::radial_table:
+      return "radial_table";
+    case FindingCheck::bessel_range:
+      return "bessel_range";
+    case FindingCheck::grid_extent:
+      return "grid_extent";
+    case FindingCheck::grid_cells:
+      return "grid_cells";
+    case FindingCheck::mass:
+      return "mass";
+    case FindingCheck::negative_values:
+      return "negative_values";
+    case FindingCheck::non_finite:
+      return "non_finite";
+    case FindingCheck::error_estimate:
+      return "error_estimate";
+    case FindingCheck::queries:
+      return "queries";
+    case FindingCheck::cross_check:
+      return "cross_check";
+  }
+  return "?";
+}
+
 Provenance ResolutionFinding::describe() const {
-  return {{"field", field},     {"check", check}, {"severity", kinerr::to_string(severity)},
-          {"message", message}, {"value", value}, {"limit", limit}};
+  return {{"field", field},
+          {"check", kinerr::to_string(check)},
+          {"severity", kinerr::to_string(severity)},
+          {"message", message},
+          {"value", value},
+          {"limit", limit}};
 }
 
 std::string ResolutionFinding::to_string() const { return field + ": " + message; }
@@ -184,7 +222,7 @@ std::vector<ResolutionFinding> assess_resolution(const PoseModel& model,
     }
     if (tail > options.mass_tolerance)
       out.push_back(finding(
-          "fourier.band_limit", "orientation_band", FindingSeverity::warning,
+          "fourier.band_limit", FindingCheck::orientation_band, FindingSeverity::warning,
           "band limit " + std::to_string(M) + " is too low for the orientation spread: " +
               // 2 sum |C_n| bounds the L1 error only while it is below 2
               (tail <= 2.0 ? "the dropped harmonics |n| > M carry up to " + fmt(tail) + " of L1"
@@ -208,11 +246,11 @@ std::vector<ResolutionFinding> assess_resolution(const PoseModel& model,
         }
         inside = std::clamp(inside, 0.0, 1.0);
         if (1.0 - inside > options.mass_tolerance)
-          out.push_back(finding("grids.orientation", "grid_extent", FindingSeverity::warning,
-                                "the orientation window [" + fmt(lo) + ", " + fmt(hi) +
-                                    "] rad holds " + fmt(inside) +
-                                    " of the mass; widen grids.orientation.range",
-                                1.0 - inside, options.mass_tolerance));
+          out.push_back(
+              finding("grids.orientation", FindingCheck::grid_extent, FindingSeverity::warning,
+                      "the orientation window [" + fmt(lo) + ", " + fmt(hi) + "] rad holds " +
+                          fmt(inside) + " of the mass; widen grids.orientation.range",
+                      1.0 - inside, options.mass_tolerance));
       }
       // Point values on cells of width h sum to the mass up to the harmonics n = 2 pi k / h of the
       // returned density (n <= M) that the cell centres alias to 0.
@@ -223,7 +261,8 @@ std::vector<ResolutionFinding> assess_resolution(const PoseModel& model,
         if (n < coefficient.size()) alias += 2.0 * std::abs(coefficient[n]);
       }
       if (alias > options.mass_tolerance)
-        out.push_back(finding("grids.orientation", "grid_cells", FindingSeverity::warning,
+        out.push_back(finding("grids.orientation", FindingCheck::grid_cells,
+                              FindingSeverity::warning,
                               "orientation cells of " + fmt(a.step) +
                                   " rad are too coarse for the density's width: "
                                   "point values miss up to " +
@@ -259,7 +298,7 @@ std::vector<ResolutionFinding> assess_resolution(const PoseModel& model,
     }
     if (M < kMaxBandLimit && dropped > options.spectrum_tolerance)
       out.push_back(finding(
-          "fourier.band_limit", "position_band", FindingSeverity::warning,
+          "fourier.band_limit", FindingCheck::position_band, FindingSeverity::warning,
           "band limit " + std::to_string(M) + " truncates the position spectrum: band limit " +
               std::to_string(M2) + " changes the row at p <= " + fmt(p_max) + " by " +
               fmt(dropped) +
@@ -269,7 +308,7 @@ std::vector<ResolutionFinding> assess_resolution(const PoseModel& model,
     const double at_cutoff = row_sum(wide, 1);
     if (options.p_grid_checks && at_cutoff > options.spectrum_tolerance)
       out.push_back(finding(
-          "fourier.p_grid", "p_max", FindingSeverity::warning,
+          "fourier.p_grid", FindingCheck::p_max, FindingSeverity::warning,
           "p_max = " + fmt(p_max) + " cuts the spectrum where it is still " + fmt(at_cutoff) +
               " (1 at p = 0): features finer than 2 pi / p_max = " + fmt(2.0 * kPi / p_max) +
               " are lost (ringing, negative values; the density's smallest spread is " +
@@ -302,7 +341,7 @@ std::vector<ResolutionFinding> assess_resolution(const PoseModel& model,
       const double period = 2.0 * kPi / step;
       if (period < frequency)
         out.push_back(finding(
-            "fourier.p_grid", "p_grid_aliasing", FindingSeverity::warning,
+            "fourier.p_grid", FindingCheck::p_grid_aliasing, FindingSeverity::warning,
             "p-grid step " + fmt(step) +
                 " aliases: the reconstruction repeats every 2 pi / step = " + fmt(period) +
                 ", less than the density's radius " + fmt(density_radius) + " plus the grid's " +
@@ -319,7 +358,8 @@ std::vector<ResolutionFinding> assess_resolution(const PoseModel& model,
       const double limit =
           2.0 * std::exp((std::log(eps) + std::lgamma(2.0 * order + 1.0)) / (2.0 * order));
       if (width * frequency > limit)
-        out.push_back(finding("fourier.p_grid", "p_grid_aliasing", FindingSeverity::warning,
+        out.push_back(finding("fourier.p_grid", FindingCheck::p_grid_aliasing,
+                              FindingSeverity::warning,
                               "Gauss-Legendre panels of width " + fmt(width) +
                                   " under-resolve the p-integrand's "
                                   "oscillation (phase " +
@@ -337,7 +377,7 @@ std::vector<ResolutionFinding> assess_resolution(const PoseModel& model,
     const double work = points * static_cast<double>(q.size()) * (M + 1.0);
     if (!(work <= kMaxRadialTableWork))
       out.push_back(
-          finding("fourier.p_grid", "radial_table", FindingSeverity::error,
+          finding("fourier.p_grid", FindingCheck::radial_table, FindingSeverity::error,
                   "the radial table for p_max = " + fmt(p_table) +
                       " out to r = " + fmt(options.radial_table_radius) + " would need " +
                       fmt(points) + " points x " + std::to_string(q.size()) + " nodes x " +
@@ -350,7 +390,7 @@ std::vector<ResolutionFinding> assess_resolution(const PoseModel& model,
   if (p_max > 0.0) {
     const double argument = p_max * std::max({grid_radius, support});
     if (argument > options.bessel_argument_limit)
-      out.push_back(finding("fourier.p_grid", "bessel_range", FindingSeverity::warning,
+      out.push_back(finding("fourier.p_grid", FindingCheck::bessel_range, FindingSeverity::warning,
                             "Bessel arguments p r reach " + fmt(argument) + ", beyond the " +
                                 fmt(options.bessel_argument_limit) +
                                 " the tables are verified on (core/bessel.hpp)",
@@ -374,7 +414,7 @@ std::vector<ResolutionFinding> assess_resolution(const PoseModel& model,
       const Axis& ph = g.axes[1];
       if (static_cast<int>(ph.count) <= harmonics)
         out.push_back(finding(
-            field, "grid_cells", FindingSeverity::warning,
+            field, FindingCheck::grid_cells, FindingSeverity::warning,
             std::to_string(ph.count) +
                 " angles cannot hold the density's angular harmonics up to |n| = " +
                 std::to_string(harmonics) + "; use phi_count > " + std::to_string(2 * harmonics),
@@ -389,7 +429,7 @@ std::vector<ResolutionFinding> assess_resolution(const PoseModel& model,
       steps = {x.step, y.step};
     }
     if (1.0 - inside > options.mass_tolerance)
-      out.push_back(finding(field, "grid_extent", FindingSeverity::warning,
+      out.push_back(finding(field, FindingCheck::grid_extent, FindingSeverity::warning,
                             "the grid holds about " + fmt(inside) + " of the mass (mean (" +
                                 fmt(mean.x()) + ", " + fmt(mean.y()) + "), spread " + fmt(spread) +
                                 ", support radius " + fmt(support) + "); enlarge " + field,
@@ -405,7 +445,7 @@ std::vector<ResolutionFinding> assess_resolution(const PoseModel& model,
       for (Eigen::Index k = 0; k < rows.rows(); ++k) alias += 2.0 * row_sum(rows, k);
       if (alias > options.mass_tolerance)
         out.push_back(finding(
-            field, "grid_cells", FindingSeverity::warning,
+            field, FindingCheck::grid_cells, FindingSeverity::warning,
             "cells of " + fmt(*std::max_element(steps.begin(), steps.end())) +
                 " are coarser than the density's finest scale (its spectrum at 2 pi / h is still " +
                 fmt(alias / 2.0) + "): point values miss up to " + fmt(alias) +
@@ -433,7 +473,7 @@ std::vector<ResolutionFinding> assess_densities(const std::map<std::string, Grid
     }
     if (bad > 0) {
       out.push_back(
-          finding(field, "non_finite", FindingSeverity::error,
+          finding(field, FindingCheck::non_finite, FindingSeverity::error,
                   std::to_string(bad) + " of " + std::to_string(d.values.size()) +
                       " values are not finite; the resolution is outside what kinerr can compute",
                   static_cast<double>(bad), 0.0));
@@ -443,14 +483,14 @@ std::vector<ResolutionFinding> assess_densities(const std::map<std::string, Grid
     const auto expect = expect_unit_mass.find(name);
     if (expect != expect_unit_mass.end() && expect->second &&
         std::abs(mass - 1.0) > options.mass_tolerance)
-      out.push_back(finding(field, "mass", FindingSeverity::warning,
+      out.push_back(finding(field, FindingCheck::mass, FindingSeverity::warning,
                             "mass " + fmt(mass) +
                                 " on a grid that holds the support: the density is not resolved "
                                 "(cells, p-grid or band limit)",
                             std::abs(mass - 1.0), options.mass_tolerance));
     const double negative = most_negative(d);
     if (largest > 0.0 && -negative > options.negative_tolerance * largest)
-      out.push_back(finding(field, "negative_values", FindingSeverity::warning,
+      out.push_back(finding(field, FindingCheck::negative_values, FindingSeverity::warning,
                             "negative lobes down to " + fmt(negative) + " (" +
                                 fmt(-negative / largest * 100.0) +
                                 " % of the peak): ringing of an under-resolved density; "

@@ -122,6 +122,8 @@ SE2FactorPtr make_conjugated_rotation(const SE2& h, AngleErrorModelPtr model) {
   return std::make_shared<ConjugatedRotation>(h, std::move(model));
 }
 
+const char* to_string(Frame frame) { return frame == Frame::tool ? "tool" : "base"; }
+
 ToolFrameFactors factorize_tool_frame(const SE2Chain& chain) {
   chain.validate();
   std::vector<Item> items;

@@ -16,6 +16,7 @@
 #include "kinerr/se2/queries.hpp"
 #include "kinerr/se2/sampling.hpp"
 #include "kinerr/se2/spectrum.hpp"
+#include "kinerr/se2/tool_frame.hpp"
 
 namespace YAML {
 class Node;
@@ -47,9 +48,9 @@ struct FourierSpec {
   /// fourier.resolution.tolerance: band limit and p-grid from choose_resolution() (long chains)
   /// instead of band_limit and quadrature.
   std::optional<double> resolution_tolerance;
-  /// fourier.frame: "base" (the paper's product in the base frame) or "tool" (the error
+  /// fourier.frame: the base frame (the paper's product) or the tool frame (the error
   /// g_nom^{-1} g in the nominal tool frame, se2/tool_frame.hpp: for small errors).
-  std::string frame = "base";
+  Frame frame = Frame::base;
   /// fourier.tolerance / p_max / window / singular_terms / clamp_support / nonnegative
   /// (se2/accuracy.hpp): the accurate position path, error control and its options.
   FourierAccuracySpec accuracy;

@@ -35,7 +35,7 @@ struct FourierSetup {
   FourierMode mode = FourierMode::explicit_keys;
   /// The configuration key to change when this resolution is not enough.
   std::string field = "fourier.band_limit";
-  bool tool_frame = false;
+  Frame frame = Frame::base;
   /// Band limit M and p-rule of the spectrum plan every plan-based consumer uses (polar and
   /// Cartesian densities of the plain path, orientation, full, queries, the assessment). In the
   /// accurate modes the rule is hybrid_quadrature() at the accurate path's p_max and window, for

@@ -31,12 +31,29 @@ enum class FindingSeverity {
 };
 const char* to_string(FindingSeverity severity);
 
+/// What a finding checked; its name (to_string) is the "check" of reports and of Python's findings.
+enum class FindingCheck {
+  orientation_band,  ///< the band limit against the orientation spread
+  position_band,     ///< the band limit against the position spectrum
+  p_max,             ///< the p-grid's cut-off against the position spectrum
+  p_grid_aliasing,   ///< the p-grid's spacing against the grid's extent
+  radial_table,      ///< the radial table's size (kMaxRadialTableWork)
+  bessel_range,      ///< Bessel arguments beyond the tables' accurate range
+  grid_extent,       ///< mass outside a grid
+  grid_cells,        ///< cells too coarse for point values
+  mass,              ///< a density's total mass
+  negative_values,   ///< a density's negative lobes
+  non_finite,        ///< NaN or infinity in a density
+  error_estimate,    ///< fourier.tolerance not reached
+  queries,           ///< a query answered from an unresolved density
+  cross_check        ///< Fourier against the run's sampled reference (app/cross_check)
+};
+const char* to_string(FindingCheck check);
+
 /// One thing the assessment found.
 struct ResolutionFinding {
   std::string field;  ///< configuration field it concerns: "fourier.band_limit", "grids.cartesian"
-  std::string check;  ///< "orientation_band", "position_band", "p_max", "p_grid_aliasing",
-                      ///< "grid_extent", "grid_cells", "bessel_range", "mass", "negative_values",
-                      ///< "non_finite", "error_estimate"
+  FindingCheck check = FindingCheck::mass;
   FindingSeverity severity = FindingSeverity::warning;
   std::string message;  ///< one line, with the numbers it was decided from
   double value = 0.0;   ///< the measured quantity

@@ -26,6 +26,12 @@
 
 namespace kinerr {
 
+/// The frame a run's Fourier densities and queries are computed in (fourier.frame): the base
+/// frame (the paper's product) or the nominal tool frame (the factors below).
+enum class Frame { base, tool };
+/// "base" or "tool", the spelling of fourier.frame and of the sidecars.
+const char* to_string(Frame frame);
+
 struct ToolFrameFactors {
   SE2 nominal;                        ///< g_nom = gbar_1 ... gbar_K (base and tool included)
   std::vector<SE2FactorPtr> factors;  ///< c_1 ... c_K, base first; each a TwistableFactor
