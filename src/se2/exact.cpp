@@ -100,10 +100,13 @@ class SE2ExactDensity::JointPdf {
     // term, below half an ulp, so the sum is the k = 0 term alone (the hot case for narrow joints).
     if (4.0 * pi * inverse_variance_ * (pi - std::abs(w)) > kImageCut)
       return normalisation_ * std::exp(-inverse_variance_ * w * w);
+    // Otherwise the images whose exponent is within kImageCut of the k = 0 term's (usually the
+    // nearest one only).
     double sum = 0.0;
     for (int k = -images_; k <= images_; ++k) {
       const double z = w + 2 * pi * k;
-      sum += std::exp(-inverse_variance_ * z * z);
+      if (k == 0 || inverse_variance_ * (z * z - w * w) <= kImageCut)
+        sum += std::exp(-inverse_variance_ * z * z);
     }
     return normalisation_ * sum;
   }
@@ -231,16 +234,35 @@ struct Elbow {
   double jacobian = 0.0;
 };
 
-Elbow inverse_2r(double l1, double l2, double direction, double b2_minus_d2, double d2_minus_a2) {
-  Elbow e;
-  e.q2 = 2.0 * std::atan2(std::sqrt(b2_minus_d2), std::sqrt(d2_minus_a2));
-  e.jacobian = 0.5 * std::sqrt(b2_minus_d2 * d2_minus_a2);
-  const double s = std::sin(e.q2), c = std::cos(e.q2);
-  const double offset = std::atan2(l2 * s, l1 + l2 * c);
-  e.q1_up = direction - offset;    // elbow angle +q2
-  e.q1_down = direction + offset;  // elbow angle -q2
+/// The part of inverse_2r() that depends on the wrist distance only: q2, the shoulder's offset
+/// from the wrist direction and the Jacobian. With tan(q2 / 2) = sqrt((b^2 - d^2) / (d^2 - a^2)),
+/// sin q2 and cos q2 follow from the two factors without evaluating trigonometric functions
+/// (their sum is b^2 - a^2 = 4 l1 l2).
+struct ElbowShape {
+  double q2 = 0.0, offset = 0.0, jacobian = 0.0;
+  Elbow towards(double direction) const {
+    return {q2, direction - offset, direction + offset, jacobian};  // elbow angles +q2, -q2
+  }
+};
+
+ElbowShape elbow_shape(double l1, double l2, double b2_minus_d2, double d2_minus_a2) {
+  ElbowShape e;
+  const double root_b = std::sqrt(b2_minus_d2), root_a = std::sqrt(d2_minus_a2);
+  e.q2 = 2.0 * std::atan2(root_b, root_a);
+  e.jacobian = 0.5 * root_b * root_a;
+  const double sum = b2_minus_d2 + d2_minus_a2;
+  const double s = 2.0 * root_b * root_a / sum, c = (d2_minus_a2 - b2_minus_d2) / sum;
+  e.offset = std::atan2(l2 * s, l1 + l2 * c);
   return e;
 }
+
+Elbow inverse_2r(double l1, double l2, double direction, double b2_minus_d2, double d2_minus_a2) {
+  return elbow_shape(l1, l2, b2_minus_d2, d2_minus_a2).towards(direction);
+}
+
+/// wrap_angle() for the hot loops: the same angle in [-pi, pi] without std::remainder's cost
+/// (only its magnitude is used, so the two ends need not be told apart).
+double fast_wrap(double angle) { return angle - 2.0 * pi * std::nearbyint(angle / (2.0 * pi)); }
 
 }  // namespace
 
@@ -274,8 +296,7 @@ double SE2ExactDensity::position_3r(double x, double y) const {
 
   // Sum over the two elbow branches of f1 f2 f3 for the link-3 angle t (end point (x, y)), with
   // the wrist at distance d given through its accurate factors.
-  auto branches = [&](double t, double direction, double b2_minus_d2, double d2_minus_a2) {
-    const Elbow e = inverse_2r(l1, l2, direction, b2_minus_d2, d2_minus_a2);
+  auto branches = [&](double t, const Elbow& e) {
     return f1(e.q1_up - nu1) * f2(e.q2 - nu2) * f3(t - e.q1_up - e.q2 - nu3) +
            f1(e.q1_down - nu1) * f2(-e.q2 - nu2) * f3(t - e.q1_down + e.q2 - nu3);
   };
@@ -285,7 +306,8 @@ double SE2ExactDensity::position_3r(double x, double y) const {
     if (l3 >= b || l3 <= a) return 0.0;
     const double b2_minus_d2 = (b - l3) * (b + l3), d2_minus_a2 = (l3 - a) * (l3 + a);
     const double jacobian = 0.5 * std::sqrt(b2_minus_d2 * d2_minus_a2);
-    auto integrand = [&](double t) { return branches(t, t + pi, b2_minus_d2, d2_minus_a2); };
+    const ElbowShape shape = elbow_shape(l1, l2, b2_minus_d2, d2_minus_a2);
+    auto integrand = [&](double t) { return branches(t, shape.towards(t + pi)); };
     const double w = *std::min_element(widths_.begin(), widths_.end());
     const int panels = std::clamp(static_cast<int>(std::ceil(2 * pi / w)), 4, kMaxPanels);
     double sum = 0.0;
@@ -320,29 +342,28 @@ double SE2ExactDensity::position_3r(double x, double y) const {
     const double one_plus_u = tl + (left_is_ub ? gap_left : 0.0);
     const double ua_minus_u = tr + (right_is_ua ? 0.0 : gap_right);
     const double one_minus_u = tr + (right_is_ua ? gap_right : 0.0);
-    const double psi = 2.0 * std::atan2(std::sqrt(std::max(one_minus_u, 0.0)),
-                                        std::sqrt(std::max(one_plus_u, 0.0)));
-    const double b2_minus_d2 = B * std::max(u_minus_ub, 0.0);
-    const double d2_minus_a2 = B * std::max(ua_minus_u, 0.0);
-    const double sp = std::sin(psi), cp = std::cos(psi);
-    for (const double sign : {1.0, -1.0}) {
-      // wrist w = e^{i phi} (r - l3 e^{+-i psi})
-      const double direction = phi + std::atan2(-sign * l3 * sp, r - l3 * cp);
-      visit(phi + sign * psi, direction, b2_minus_d2, d2_minus_a2);
-    }
+    const double root_minus = std::sqrt(std::max(one_minus_u, 0.0));
+    const double root_plus = std::sqrt(std::max(one_plus_u, 0.0));
+    const double psi = 2.0 * std::atan2(root_minus, root_plus);
+    // Both wrists lie at the same distance: one elbow shape for the two configurations.
+    const ElbowShape shape =
+        elbow_shape(l1, l2, B * std::max(u_minus_ub, 0.0), B * std::max(ua_minus_u, 0.0));
+    // cos psi = u and sin psi = sqrt((1 - u)(1 + u)) >= 0, from the accurate factors.
+    const double sp = root_minus * root_plus;
+    const double cp = 0.5 * (std::max(one_plus_u, 0.0) - std::max(one_minus_u, 0.0));
+    // wrist w = e^{i phi} (r - l3 e^{+-i psi}): directions phi -+ turn
+    const double turn = std::atan2(l3 * sp, r - l3 * cp);
+    for (const double sign : {1.0, -1.0}) visit(phi + sign * psi, shape.towards(phi - sign * turn));
   };
   auto total_f = [&](double tl, double tr) {
     double sum = 0.0;
-    configuration(tl, tr, [&](double t, double direction, double b2, double a2) {
-      sum += branches(t, direction, b2, a2);
-    });
+    configuration(tl, tr, [&](double t, const Elbow& e) { sum += branches(t, e); });
     return sum;
   };
   // The four inverse-kinematics configurations' joint angles divided by the joint widths.
   auto angles = [&](double tl, double tr, std::array<double, 12>& out) {
     int c = 0;
-    configuration(tl, tr, [&](double t, double direction, double b2, double a2) {
-      const Elbow e = inverse_2r(l1, l2, direction, b2, a2);
+    configuration(tl, tr, [&](double t, const Elbow& e) {
       const double q[2][3] = {{e.q1_up, e.q2, t - e.q1_up - e.q2},
                               {e.q1_down, -e.q2, t - e.q1_down + e.q2}};
       for (int k = 0; k < 2; ++k, ++c)
@@ -393,7 +414,7 @@ double SE2ExactDensity::position_3r(double x, double y) const {
           double moved = 0.0;
           for (int i = 0; i < 3; ++i) {
             const auto idx = static_cast<std::size_t>(3 * c + i);
-            moved += std::abs(wrap_angle(current[idx] - previous[idx])) /
+            moved += std::abs(fast_wrap(current[idx] - previous[idx])) /
                      widths_[static_cast<std::size_t>(i)];
           }
           step = std::max(step, moved);
