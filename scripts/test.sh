@@ -6,5 +6,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/stage.sh
 bash scripts/setup.sh
-stage "build (Release)" bash scripts/build.sh
+# The suite needs the tests and the Python module, not the benchmarks (build them with
+# `bash scripts/build.sh -DKINERR_BUILD_BENCHMARKS=ON`).
+stage "build (Release)" bash scripts/build.sh -DKINERR_BUILD_TESTS=ON -DKINERR_BUILD_PYTHON=ON \
+  -DKINERR_BUILD_BENCHMARKS=OFF
 stage "test suite (Release)" ctest --test-dir build --output-on-failure -j "$(nproc)"
