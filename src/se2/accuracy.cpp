@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include <Eigen/QR>
+#include <unsupported/Eigen/FFT>
 
 #include "core/i_power.hpp"
 #include "kinerr/core/bessel.hpp"
@@ -388,9 +389,14 @@ double SE2AccuratePosition::l1_distance(const SE2AccuratePosition& other) const 
   while (!breaks.empty() && breaks.back() > r_end) breaks.pop_back();
   std::vector<double> gx, gw;
   gauss_legendre_rule(24, gx, gw);
-  const int angles = std::max(64, 8 * (band + 1));
+  // Trapezoid in phi on a power of two >= 8(M+1) angles: the difference's values at all angles
+  // are one DFT of its harmonics (synthesize(): p(phi_l) = (2 Re X_l - Re d_0) / 2pi with
+  // X_l = sum_n d_n e^{-2 pi i n l / N}), O(N log N) per radius instead of O(N M).
+  std::size_t angles = 64;
+  while (angles < 8 * static_cast<std::size_t>(band + 1)) angles *= 2;
   std::vector<cd> ca(static_cast<std::size_t>(a.options.band_limit) + 1),
-      cb(static_cast<std::size_t>(b.options.band_limit) + 1);
+      cb(static_cast<std::size_t>(b.options.band_limit) + 1), d(angles), ring_values(angles);
+  Eigen::FFT<double> fft;
   // Both in the same canonical frame (the same chain): a's frame.
   double total = 0.0;
   for (std::size_t k = 0; k + 1 < breaks.size(); ++k) {
@@ -400,12 +406,13 @@ double SE2AccuratePosition::l1_distance(const SE2AccuratePosition& other) const 
       const double r = lo + (0.5 + 0.5 * gx[i]) * (hi - lo);
       a.coefficients(r, ca.data());
       b.coefficients(r, cb.data());
+      std::fill(d.begin(), d.end(), cd(0.0));
+      for (std::size_t n = 0; n < ca.size(); ++n) d[n] += ca[n];
+      for (std::size_t n = 0; n < cb.size(); ++n) d[n] -= cb[n];
+      fft.fwd(ring_values, d);
       double ring = 0.0;
-      for (int l = 0; l < angles; ++l) {
-        const double phi = 2 * pi * l / angles;
-        ring += std::abs(a.synthesize(ca.data(), phi) - b.synthesize(cb.data(), phi));
-      }
-      total += 0.5 * (hi - lo) * gw[i] * r * ring * (2 * pi / angles);
+      for (const cd& x : ring_values) ring += std::abs(2.0 * x.real() - d[0].real());
+      total += 0.5 * (hi - lo) * gw[i] * r * ring / static_cast<double>(angles);
     }
   }
   return total;
