@@ -7,6 +7,7 @@ NAME-report.json the cross-check: the largest query |z| with its family-wise lim
 cell-averaged cartesian density's L1 distance to the histogram over the noise floor.
 
     scripts/agreement_report.py [--kinerr build/cli/kinerr] [--samples 10000000] [--out DIR]
+                                [--arms 3R,4R] [--modes explicit,resolution,...]
 """
 import argparse
 import json
@@ -49,6 +50,7 @@ MODES = {
     "tool_frame": "{frame: tool, band_limit: 80, p_grid: {rule: gauss_legendre, p_max: 400, panels: 80, order: 10}}",
     "tolerance": "{tolerance: 1.0e-3}",
     "p_max": "{p_max: 400, band_limit: 60}",
+    "nonnegative": "{tolerance: 1.0e-3, nonnegative: true}",
 }
 
 
@@ -57,13 +59,19 @@ def main():
     ap.add_argument("--kinerr", default="build/cli/kinerr")
     ap.add_argument("--samples", type=int, default=10_000_000)
     ap.add_argument("--out", default=None)
+    ap.add_argument("--arms", default="3R,4R")
+    ap.add_argument("--modes", default=",".join(MODES))
     args = ap.parse_args()
     out = pathlib.Path(args.out or tempfile.mkdtemp(prefix="agreement-"))
     out.mkdir(parents=True, exist_ok=True)
     print(f"| arm | mode | largest query abs(z) | limit | L1 / noise floor | L1 | floor | wall s |")
     print("|---|---|---|---|---|---|---|---|")
     for arm, body in (("3R", ARM3), ("4R", ARM4)):
+        if arm not in args.arms.split(","):
+            continue
         for mode, fourier in MODES.items():
+            if mode not in args.modes.split(","):
+                continue
             name = f"arm{arm}-{mode}"
             text = (f"name: {name}\nunits: {{length: m, angle: deg}}\n{body}fourier: {fourier}\n"
                     f"methods: {{fourier: true, monte_carlo: {{samples: {args.samples}, seed: 12}}}}\n"
@@ -72,12 +80,14 @@ def main():
             cfg = out / f"{name}.yaml"
             cfg.write_text(text)
             start = time.time()
-            rc = subprocess.run([args.kinerr, "run", str(cfg), "--out", str(out), "--progress", "never"],
-                                capture_output=True, text=True).returncode
+            proc = subprocess.run([args.kinerr, "run", str(cfg), "--out", str(out), "--progress",
+                                   "never"], capture_output=True, text=True)
+            rc = proc.returncode
             wall = time.time() - start
             report = out / f"{name}-report.json"
             if rc != 0 or not report.exists():
-                print(f"| {arm} | {mode} | exit {rc} | | | | | {wall:.0f} |")
+                why = proc.stderr.strip().splitlines()[-1:] or [""]
+                print(f"| {arm} | {mode} | exit {rc}: {why[0][:200]} | | | | | {wall:.0f} |")
                 continue
             cc = json.loads(report.read_text())["cross_check"]
             zs = [c["statistic"] for c in cc["checks"] if c["quantity"].startswith("queries")]

@@ -4,6 +4,7 @@
 // below it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -147,8 +148,7 @@ TEST(ErrorControl, JumpsInTwoAndThreeJointChainsTakeTheExactRoute) {
   }
 }
 
-TEST(ErrorControl, CappedBandWithoutAnExactDensitySaysWhy) {
-  // Issue 12's 4R arm: a backlash, a wrapped Cauchy and a mixture; no exact density (4 joints).
+SE2Chain issue_4r() {  // issue 12's 4R arm: a backlash, a wrapped Cauchy, no exact density
   SE2Chain chain;
   chain.base = SE2(0.1, -0.2, 15 * deg);
   chain.tool = SE2(0.05, 0.02, 0.0);
@@ -158,17 +158,51 @@ TEST(ErrorControl, CappedBandWithoutAnExactDensitySaysWhy) {
       {0.3, 80 * deg,
        std::make_shared<kinerr::WrappedCauchy>(kinerr::WrappedCauchy::from_scale(2 * deg))},
       {0.2, 25 * deg, wn(3)}};
-  const kinerr::ControlledPosition result = kinerr::controlled_position(chain, 1e-3);
+  return chain;
+}
+
+// Four or more joints with a jump: no band limit <= 160 truncates the backlash's 1/n harmonics
+// provably, so the band is measured with p_max (both doubled per step). The estimate must bound
+// the true error, here the distance to the run at twice the chosen p_max and band limit, whose
+// own error is ~5x smaller (docs/accuracy.md: 2.6e-5 to a run at 4x against 1.2e-4 at 1e-3).
+TEST(ErrorControl, JumpsBeyondThreeJointsAreMeasured) {
+  SE2Chain chain;
+  chain.base = SE2(0.1, -0.2, 15 * deg);
+  chain.tool = SE2(0.05, 0.02, 0.0);
+  chain.links = {{0.4, 30 * deg, wn(12)},
+                 {0.3, -50 * deg, std::make_shared<kinerr::UniformBacklash>(20 * deg)},
+                 {0.3, 60 * deg, wn(10)},
+                 {0.2, 20 * deg, wn(12)}};
+  const kinerr::ControlledPosition result = kinerr::controlled_position(chain, 1e-2);
+  const auto& res = result.resolution;
+  EXPECT_EQ(res.method, "fourier");
+  ASSERT_NE(result.density, nullptr);
+  EXPECT_TRUE(res.reached) << res.reason;
+  EXPECT_GE(res.rationale["steps"].size(), 2u);
+  EXPECT_GT(res.angular_bound, 1e-2);  // what the tails alone could prove
+  AccuracyOptions finer = res.options;
+  finer.p_max *= 2.0;
+  finer.band_limit = std::min(2 * finer.band_limit, kinerr::kMaxBandLimit);
+  const double truth = result.density->l1_distance(SE2AccuratePosition(chain, finer));
+  std::printf("  4R backlash tol 1e-2: M %d, p_max %.0f, estimate %.3e, true %.3e, ratio %.2f\n",
+              res.options.band_limit, res.options.p_max, res.error_estimate, truth,
+              truth / res.error_estimate);
+  EXPECT_LE(truth, res.error_estimate);
+  EXPECT_LE(res.error_estimate, 1e-2);
+}
+
+TEST(ErrorControl, MeasuredBandSaysWhyAtItsCeiling) {
+  // p_max capped below what the 4R arm's backlash needs: not reached, and the reason names the
+  // ceiling and the joint.
+  const kinerr::ControlledPosition result = kinerr::controlled_position(issue_4r(), 1e-3, 300.0);
   const auto& res = result.resolution;
   EXPECT_EQ(res.method, "fourier");
   ASSERT_NE(result.density, nullptr);
   EXPECT_FALSE(res.reached);
-  EXPECT_EQ(res.options.band_limit, kinerr::kToleranceMaxBand);
+  EXPECT_GT(res.error_estimate, 1e-3);
+  EXPECT_NE(res.reason.find("p_max reached its ceiling"), std::string::npos) << res.reason;
   EXPECT_NE(res.reason.find("links[1].joint_error"), std::string::npos) << res.reason;
-  // One step only (no p_max can help), and the estimate carries the angular bound.
-  EXPECT_EQ(res.rationale["steps"].size(), 1u);
-  EXPECT_GE(res.error_estimate, res.angular_bound);
-  EXPECT_LE(res.angular_bound, 2.0);
+  EXPECT_LE(res.options.p_max, 300.0);
 }
 
 }  // namespace

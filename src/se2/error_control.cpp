@@ -1,7 +1,7 @@
 // Error control of the position density (include/kinerr/se2/accuracy.hpp, "error control";
 // docs/accuracy.md): the band limit from the joints' harmonic tails, p_max doubled until the
-// distance to a finer run meets the tolerance, and the exact route for 2R/3R chains whose joint
-// densities have jumps or heavy tails.
+// distance to a finer run meets the tolerance, the exact route for 2R/3R chains whose joint
+// densities have jumps or heavy tails, and for longer such chains a measured band limit.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -100,6 +100,41 @@ BandChoice band_for(const std::vector<HarmonicTail>& tails, const std::vector<st
   return choice;
 }
 
+/// The largest lever arm of a joint whose harmonics the tails cannot truncate: sum of the
+/// nominal link lengths from that joint on, plus the tool offset. Harmonic n of a joint with
+/// lever arm r enters the spectrum at wavenumber p through J_k(p r), |k| ~ n; so the band a
+/// given p_max needs grows like p_max r (docs/conventions.md §16, "Band limit for jumps").
+double slow_lever_arm(const SE2Chain& chain, const std::vector<HarmonicTail>& tails,
+                      const std::vector<std::size_t>& links, double limit) {
+  double lever = 0.0;
+  for (std::size_t j = 0; j < tails.size(); ++j) {
+    if (truncation_bound(tails[j], kToleranceMaxBand) <= limit) continue;
+    double r = chain.tool.translation().norm();
+    for (std::size_t k = links[j]; k < chain.links.size(); ++k) r += chain.links[k].length;
+    lever = std::max(lever, r);
+  }
+  return lever;
+}
+
+/// Band limit of the measured route at p_max: p_max r / 3 (the knee of the L1 error in M at
+/// fixed p_max on issue 12's 4R and 6R arms: M = 120, 160, 240 at p_max 448 gave 4.4e-3,
+/// 5.4e-4, 3.5e-4 against a run at M 320, p_max 896), at least 16.
+int measured_band(double p_max, double lever) {
+  const double m = std::ceil(p_max * lever / 3.0);
+  return static_cast<int>(std::clamp(m, 16.0, static_cast<double>(kMaxBandLimit)));
+}
+
+/// Geometric-convergence factor of the measured route: the error of the finer of two runs
+/// whose L1 distance is d is at most d rho / (1 - rho) when each doubling multiplies the error
+/// by rho; rho is the observed ratio of successive distances, clamped to [1/8, 2^-0.4] (no
+/// faster than a factor 8 per doubling is trusted, though 1/20 to 1/60 was observed on issue
+/// 12's arms; 2^-0.4, the slowest rate kErrorEstimateSafety covers, before a ratio is observed
+/// or when it is larger), times a safety of 2.
+double measured_factor(double rho) {
+  const double r = std::clamp(rho, 0.125, std::pow(2.0, -0.4));
+  return 2.0 * r / (1.0 - r);
+}
+
 }  // namespace
 
 ControlledResolution choose_resolution_for_tolerance(const SE2Chain& chain, double tolerance,
@@ -191,6 +226,69 @@ ControlledPosition controlled_position(const SE2Chain& chain, double tolerance, 
   double p = std::max(16.0 / support, std::isfinite(spread) ? 4.0 / spread : 0.0);
   p = std::min(p, max_p_max);
 
+  if (band_capped) {
+    // No exact density: the band is measured as p_max is. Each step doubles both (the band
+    // tied to p_max, measured_band()); the finer run is the result and its estimate is the
+    // distance to the coarser times measured_factor().
+    const double lever =
+        slow_lever_arm(chain, tails, links, 0.1 * tolerance / static_cast<double>(tails.size()));
+    AccuracyOptions options;
+    options.window = RadialWindow::named("exponential");
+    options.p_max = 0.5 * p;
+    options.band_limit = measured_band(options.p_max, lever);
+    auto coarse = std::make_shared<SE2AccuratePosition>(chain, options);
+    res.rationale["steps"] = Provenance::array();
+    double previous = std::numeric_limits<double>::quiet_NaN();
+    std::string stop;
+    while (true) {
+      AccuracyOptions fine = options;
+      fine.p_max = 2.0 * options.p_max;
+      fine.band_limit = measured_band(fine.p_max, lever);
+      auto current = std::make_shared<SE2AccuratePosition>(chain, fine);
+      const double distance = coarse->l1_distance(*current);
+      const double rho = std::isfinite(previous) && previous > 0.0 ? distance / previous : 1.0;
+      res.error_estimate = std::min(measured_factor(rho) * distance, 2.0);
+      res.options = fine;
+      res.rationale["steps"].push_back(
+          {{"p_max", fine.p_max},
+           {"band_limit", fine.band_limit},
+           {"coarser", {{"p_max", options.p_max}, {"band_limit", options.band_limit}}},
+           {"nodes", current->node_count()},
+           {"table_points", current->table_points()},
+           {"l1_to_coarser_run", distance},
+           {"ratio_to_previous_distance", rho},
+           {"estimate", res.error_estimate}});
+      result.density = current;
+      if (res.error_estimate <= tolerance) break;
+      if (2.0 * fine.p_max > max_p_max) {
+        stop = "p_max reached its ceiling " + std::to_string(max_p_max);
+        break;
+      }
+      if (fine.band_limit >= kMaxBandLimit) {
+        stop = "the band limit reached its ceiling " + std::to_string(kMaxBandLimit);
+        break;
+      }
+      previous = distance;
+      options = fine;
+      coarse = std::move(current);
+    }
+    res.reached = res.error_estimate <= tolerance;
+    if (!res.reached)
+      res.reason = stop + " before the estimate met the tolerance (" + capped_reason +
+                   "; no exact density: " + std::to_string(tails.size()) +
+                   " random joints or link errors; raise the tolerance)";
+    res.rationale["route"] = "fourier, measured band: " + capped_reason;
+    res.rationale["band_limit"] = {
+        {"run", res.options.band_limit},
+        {"rule", "ceil(p_max r / 3), r = " + std::to_string(lever) +
+                     ": the largest lever arm of a joint whose tail bound exceeds 0.1 tol / "
+                     "joints"},
+        {"tail_bound_at_" + std::to_string(kToleranceMaxBand), run_band.bound}};
+    res.rationale["estimate_rule"] =
+        "2 rho / (1 - rho) x L1(run at p_max, M; the one at p_max / 2, M(p_max / 2)), rho the "
+        "ratio of the last two distances clamped to [1/8, 2^-0.4] (2^-0.4 on the first step)";
+    return result;
+  }
   AccuracyOptions options;
   options.window = RadialWindow::named("exponential");
   options.band_limit = band;
@@ -203,32 +301,25 @@ ControlledPosition controlled_position(const SE2Chain& chain, double tolerance, 
     check.band_limit = check_band.band;
     const SE2AccuratePosition finer(chain, check);
     const double distance = current->l1_distance(finer);
-    // A capped band: the check run has the same band limit, so the distance does not see the
-    // angular truncation; its bound is added.
-    res.error_estimate = kErrorEstimateSafety * distance + (band_capped ? res.angular_bound : 0.0);
+    res.error_estimate = kErrorEstimateSafety * distance;
     res.rationale["steps"].push_back({{"p_max", options.p_max},
                                       {"nodes", current->node_count()},
                                       {"table_points", current->table_points()},
                                       {"l1_to_check_run", distance},
                                       {"estimate", res.error_estimate}});
-    // With a capped band no p_max reaches the tolerance: one step gives the estimate.
-    if (band_capped || res.error_estimate <= tolerance || check.p_max > max_p_max) break;
+    if (res.error_estimate <= tolerance || check.p_max > max_p_max) break;
     options.p_max = check.p_max;
     current = std::make_shared<SE2AccuratePosition>(chain, options);
   }
   res.options = options;
   res.reached = res.error_estimate <= tolerance;
   if (!res.reached)
-    res.reason = band_capped
-                     ? capped_reason + " (no exact density: " + std::to_string(tails.size()) +
-                           " random joints or link errors; raise the tolerance)"
-                     : "p_max reached its ceiling " + std::to_string(max_p_max) +
-                           " before the estimate met the tolerance";
+    res.reason = "p_max reached its ceiling " + std::to_string(max_p_max) +
+                 " before the estimate met the tolerance";
   res.rationale["route"] = "fourier";
   res.rationale["estimate_rule"] =
       "5 x L1(run at p_max, check run at 2 p_max with the larger band limit): the error of a "
-      "method converging like p_max^-a is the distance / (1 - 2^-a); plus the angular bound "
-      "when the band limit is capped";
+      "method converging like p_max^-a is the distance / (1 - 2^-a)";
   result.density = std::move(current);
   return result;
 }

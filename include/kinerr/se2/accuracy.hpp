@@ -122,8 +122,10 @@ struct ControlledResolution {
   /// Fourier band limit, i.e. densities with jumps or heavy tails; docs/accuracy.md).
   std::string method = "fourier";
   /// Estimated int |p_result - p| dx dy over the plane: fourier: kErrorEstimateSafety x the L1
-  /// distance to the run at twice p_max, plus the angular truncation bound when the band limit
-  /// is capped; exact: the exact density's quadrature accuracy (kExactEstimate).
+  /// distance to the run at twice p_max; with a measured band (joint tails that no band limit
+  /// <= kToleranceMaxBand truncates, no exact density) 2 rho / (1 - rho) x the distance to the
+  /// run at half p_max and half the band limit, rho the observed ratio of successive distances
+  /// clamped to [1/8, 2^-0.4]; exact: the exact density's quadrature accuracy (kExactEstimate).
   double error_estimate = 0.0;
   /// sum over joints of min(sum_{|n| > M} |c_n|, sqrt(sum_{|n| > M} |c_n|^2)), at most 2: a bound
   /// on the L1 distance between each joint density and its band-limited series.
@@ -146,7 +148,9 @@ inline constexpr double kExactEstimate = 1e-8;
 /// or max_p_max is reached) for an L1 tolerance on the position density. When the joints'
 /// harmonics cannot be truncated within the tolerance at the largest band limit
 /// (kToleranceMaxBand), a chain with an exact density takes the exact route; any other chain
-/// stops after one step and says why (reason).
+/// measures the band: band limit ceil(p_max r / 3) (r the lever arm of the slowly decaying
+/// joints), both doubled per step until the estimate meets the tolerance or p_max or the band
+/// limit reaches its ceiling (then reason says which, and which joint).
 /// @throws InvalidInput if tolerance is not in [1e-10, 0.5] or max_p_max is not > 0.
 ControlledResolution choose_resolution_for_tolerance(const SE2Chain& chain, double tolerance,
                                                      double max_p_max = 20000.0);
