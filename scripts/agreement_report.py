@@ -61,6 +61,7 @@ def main():
     ap.add_argument("--out", default=None)
     ap.add_argument("--arms", default="3R,4R")
     ap.add_argument("--modes", default=",".join(MODES))
+    ap.add_argument("--no-queries", action="store_true", help="densities only")
     args = ap.parse_args()
     out = pathlib.Path(args.out or tempfile.mkdtemp(prefix="agreement-"))
     out.mkdir(parents=True, exist_ok=True)
@@ -75,7 +76,9 @@ def main():
             name = f"arm{arm}-{mode}"
             text = (f"name: {name}\nunits: {{length: m, angle: deg}}\n{body}fourier: {fourier}\n"
                     f"methods: {{fourier: true, monte_carlo: {{samples: {args.samples}, seed: 12}}}}\n"
-                    "queries: {eps: [0.05, 0.1], delta: [5], radii: [0.5, 0.9], hdr: [0.5, 0.9]}\n"
+                    + ("" if args.no_queries else
+                       "queries: {eps: [0.05, 0.1], delta: [5], radii: [0.5, 0.9], hdr: [0.5, 0.9]}\n")
+                    +
                     "outputs: {npy: false, png: false, report: true}\n")
             cfg = out / f"{name}.yaml"
             cfg.write_text(text)
@@ -92,7 +95,8 @@ def main():
             cc = json.loads(report.read_text())["cross_check"]
             zs = [c["statistic"] for c in cc["checks"] if c["quantity"].startswith("queries")]
             l1 = [c for c in cc["checks"] if ": L1" in c["quantity"]][0]
-            print(f"| {arm} | {mode} | {max(zs):.2f} | {cc['z_limit']:.2f} | {l1['statistic']:.3f} | "
+            zmax = f"{max(zs):.2f}" if zs else "(no queries)"
+            print(f"| {arm} | {mode} | {zmax} | {cc['z_limit']:.2f} | {l1['statistic']:.3f} | "
                   f"{l1['fourier']:.4g} | {l1['reference_value']:.4g} | {wall:.0f} |", flush=True)
 
 

@@ -11,6 +11,7 @@
 //   kinerr_property_sweep --estimates [arms_per_link_count=1] [max_links=6] [tolerance=1e-3]
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -32,7 +33,7 @@ int estimates(int arms, int max_links, double tolerance) {
   for (int links = 1; links <= max_links; ++links)
     for (int a = 0; a < arms; ++a) {
       const std::uint64_t seed = static_cast<std::uint64_t>(100 * links + a);
-      const Arm arm = random_arm(seed, links, a % 2 == 1, a % 2 == 1);
+      const Arm arm = random_arm(seed, links, a % 2 == 1, a % 3 == 2);
       nlohmann::json line = {{"arm", seed},
                              {"links", links},
                              {"mm", arm.mm},
@@ -65,6 +66,18 @@ int estimates(int arms, int max_links, double tolerance) {
               [&](double x, double y) { return exact.position(x, y); }, 8, 48);
           line["reference"] = "exact";
         } catch (const InvalidInput&) {
+          // The reference's cost grows like (p_max R)^2 M: arms beyond ~3e10 (minutes) are
+          // reported without a truth.
+          const double radius = std::isfinite(c.density->support_radius())
+                                    ? c.density->support_radius()
+                                    : config.chain.reach();
+          const double pr = 4.0 * res.options.p_max * radius;
+          if (!(pr * pr * (4.0 * res.options.band_limit + 16.0) <= 3e10)) {
+            line["reference"] = "skipped: a run at 4x p_max costs too much";
+            std::printf("%s\n", line.dump().c_str());
+            std::fflush(stdout);
+            continue;
+          }
           AccuracyOptions twice = res.options, four = res.options;
           twice.p_max *= 2.0;
           twice.band_limit = std::min(2 * twice.band_limit + 8, kMaxBandLimit);

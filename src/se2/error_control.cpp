@@ -103,7 +103,7 @@ BandChoice band_for(const std::vector<HarmonicTail>& tails, const std::vector<st
 /// The largest lever arm of a joint whose harmonics the tails cannot truncate: sum of the
 /// nominal link lengths from that joint on, plus the tool offset. Harmonic n of a joint with
 /// lever arm r enters the spectrum at wavenumber p through J_k(p r), |k| ~ n; so the band a
-/// given p_max needs grows like p_max r (docs/conventions.md §16, "Band limit for jumps").
+/// given p_max needs grows like p_max r (docs/accuracy.md, "Error control for any arm").
 double slow_lever_arm(const SE2Chain& chain, const std::vector<HarmonicTail>& tails,
                       const std::vector<std::size_t>& links, double limit) {
   double lever = 0.0;
@@ -295,31 +295,53 @@ ControlledPosition controlled_position(const SE2Chain& chain, double tolerance, 
   options.p_max = p;
   auto current = std::make_shared<SE2AccuratePosition>(chain, options);
   res.rationale["steps"] = Provenance::array();
+  int check_limit = check_band.band;
+  double previous = std::numeric_limits<double>::infinity();
+  std::string stop;
   while (true) {
     AccuracyOptions check = options;
     check.p_max = 2.0 * options.p_max;
-    check.band_limit = check_band.band;
+    check.band_limit = check_limit;
     const SE2AccuratePosition finer(chain, check);
     const double distance = current->l1_distance(finer);
     res.error_estimate = kErrorEstimateSafety * distance;
     res.rationale["steps"].push_back({{"p_max", options.p_max},
+                                      {"band_limit", options.band_limit},
+                                      {"check_band_limit", check_limit},
                                       {"nodes", current->node_count()},
                                       {"table_points", current->table_points()},
                                       {"l1_to_check_run", distance},
                                       {"estimate", res.error_estimate}});
-    if (res.error_estimate <= tolerance || check.p_max > max_p_max) break;
-    options.p_max = check.p_max;
+    if (res.error_estimate <= tolerance) break;
+    // A distance that no longer falls with p_max (above 0.9 x the previous one; the slowest
+    // convergence the estimate covers, p_max^-0.4, gives 0.76) is the band limits' difference:
+    // what the joint tails do not see (link and frame errors' angular spread). Raise both.
+    if (distance > 0.9 * previous) {
+      if (check_limit >= kMaxBandLimit) {
+        stop = "the band limit reached its ceiling " + std::to_string(kMaxBandLimit);
+        break;
+      }
+      options.band_limit = check_limit;
+      check_limit = std::min(2 * check_limit, kMaxBandLimit);
+      previous = std::numeric_limits<double>::infinity();
+    } else {
+      if (check.p_max > max_p_max) {
+        stop = "p_max reached its ceiling " + std::to_string(max_p_max);
+        break;
+      }
+      options.p_max = check.p_max;
+      previous = distance;
+    }
     current = std::make_shared<SE2AccuratePosition>(chain, options);
   }
   res.options = options;
   res.reached = res.error_estimate <= tolerance;
-  if (!res.reached)
-    res.reason = "p_max reached its ceiling " + std::to_string(max_p_max) +
-                 " before the estimate met the tolerance";
+  if (!res.reached) res.reason = stop + " before the estimate met the tolerance";
   res.rationale["route"] = "fourier";
   res.rationale["estimate_rule"] =
       "5 x L1(run at p_max, check run at 2 p_max with the larger band limit): the error of a "
-      "method converging like p_max^-a is the distance / (1 - 2^-a)";
+      "method converging like p_max^-a is the distance / (1 - 2^-a); both band limits raised "
+      "(run to check, check doubled) when a distance is above 0.9 x the previous one";
   result.density = std::move(current);
   return result;
 }
