@@ -288,11 +288,11 @@ SE2AccuratePosition::SE2AccuratePosition(const SE2Chain& chain, const AccuracyOp
   for (Eigen::Index k = 0; k < row.rows(); ++k)
     s.weights.row(k) *= s.quadrature.weights[static_cast<std::size_t>(k)];
 
-  // Initial panels of about four wavelengths 2 pi / p_max of the a_n(r) (then halved where
-  // needed): a count in the length unit's terms (0.25 per panel before) gave mm chains 1000x
-  // the panels.
-  const int initial = std::max(
-      4, static_cast<int>(std::ceil(s.table_radius * options.p_max / (8.0 * std::numbers::pi))));
+  // 4 to 16 initial panels, about four wavelengths 2 pi / p_max of the a_n(r) each, then halved
+  // where needed: a count in length units (0.25 per panel before) gave mm chains 1000x the
+  // panels, and one of wavelengths alone over-seeds the smooth tables of large p_max.
+  const int initial = static_cast<int>(
+      std::clamp(std::ceil(s.table_radius * options.p_max / (8.0 * std::numbers::pi)), 4.0, 16.0));
   const double min_width = 1e-3 / options.p_max;
   s.table.build(0.0, s.table_radius, static_cast<std::size_t>(band) + 1,
                 options.synthesis_tolerance, initial, min_width,
