@@ -2,7 +2,8 @@
 // thread: the search (controlled_position) plus a 150^2 Cartesian grid, what a run's Fourier
 // stage does. Arms: links of 0.5, 0.4, 0.3, ... m at 40, -60, 80, 25, ... deg with a base and a
 // tool offset; joints "smooth" (von Mises 6 deg, wrapped normal 5 deg alternating) or "mixed"
-// (the issue-12 families: von Mises, uniform backlash 10 deg, wrapped Cauchy 2 deg, a mixture).
+// (the issue-12 families: von Mises, uniform backlash 10 deg, wrapped Cauchy 2 deg, wrapped
+// normal 3 deg, repeating): 3 links take the exact route, 4 to 6 the measured band.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -57,8 +58,7 @@ void BM_ToleranceControl(benchmark::State& state) {
 }
 BENCHMARK(BM_ToleranceControl)
     ->ArgsProduct({{3, 4, 5, 6}, {0}})
-    ->Args({3, 1})
-    ->Args({4, 1})
+    ->ArgsProduct({{3, 4, 5, 6}, {1}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
