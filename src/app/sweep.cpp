@@ -16,6 +16,7 @@
 
 #include "app/png_writer.hpp"
 #include "app/yaml_field.hpp"
+#include "core/parallel_for.hpp"
 #include "kinerr/app/csv.hpp"
 #include "kinerr/app/io.hpp"
 #include "kinerr/app/plot.hpp"
@@ -305,29 +306,24 @@ SweepTable run_sweep(const SweepConfig& config, const ShardRange& range,
   table.rows = range.last - range.first;
   const std::size_t width = table.columns.size();
   table.values.assign(table.rows * width, 0.0);
-  // The plan's Bessel cache is keyed by translation length and filled lazily without locking
-  // (se2/spectrum.hpp), so the poses run one after another with the plan's own node loop in
-  // parallel. The link lengths' tables are shared by the poses of a block of kPlanBlock (by
-  // absolute pose index); each pose adds one table for its target shift, so a fresh plan per
-  // block keeps memory bounded. Cached tables are pure functions of the length: the block
-  // boundaries do not change any number.
-  constexpr std::size_t kPlanBlock = 64;
+  // One plan for every pose, shared by the threads: its Bessel tables are those of the link
+  // lengths (the queries' shifts do not enter it, se2/queries.cpp) and are filled under a lock.
+  // A pose runs on one thread from start to end (the plan's own loops on one thread), so its
+  // numbers do not depend on the thread count, the shard or the order; the poses themselves run
+  // in parallel, which keeps the threads busy where a pose's node loops are too short to share.
   const double to_angle = 1.0 / angle_factor(run);
   const int threads = resolve_threads(run.threads);
   ProgressTracker tracker(progress, "sweep", table.rows);
-  std::optional<SE2SpectrumPlan> plan;
-  for (std::size_t r = 0; r < table.rows; ++r) {
-    if (!plan || (range.first + r) % kPlanBlock == 0) {
-      plan.emplace(run.fourier_spec.band_limit, run.fourier_spec.quadrature);
-      plan->set_threads(threads);
-    }
+  SE2SpectrumPlan plan(run.fourier_spec.band_limit, run.fourier_spec.quadrature);
+  plan.set_threads(1);
+  detail::parallel_for(table.rows, threads, [&](std::size_t r) {
     const std::size_t pose = range.first + r;
     const std::vector<double>& angles = config.sweep.poses[pose];
     const SE2Chain chain = chain_at_pose(run.chain, angles);
     const PoseModel model = base_frame_model(chain);
     QuerySpec spec = *run.queries;
     if (!config.sweep.fixed_target) spec.target = chain.nominal_end_pose();
-    const QueryAnswers a = answer_queries(*plan, model, spec);
+    const QueryAnswers a = answer_queries(plan, model, spec);
     double* row = &table.values[r * width];
     std::size_t c = 0;
     row[c++] = double(pose);
@@ -347,7 +343,7 @@ SweepTable run_sweep(const SweepConfig& config, const ShardRange& range,
     row[c++] = double(a.warnings.size());
     if (c != width) throw std::logic_error("sweep: column count mismatch");
     tracker.advance(1);
-  }
+  });
   tracker.finish();
   return table;
 }

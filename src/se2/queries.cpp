@@ -12,6 +12,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "core/i_power.hpp"
 #include "core/parallel_for.hpp"
 #include "kinerr/core/bessel.hpp"
 #include "kinerr/core/errors.hpp"
@@ -36,26 +37,6 @@ constexpr int kSeriesBatch = 4;
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-/// J_1(x)/x, J_2(x)/x, J_3(x)/x with their limits at x = 0.
-struct BesselRatios {
-  double j1, j2, j3, j0;
-};
-BesselRatios bessel_ratios(double x) {
-  if (x == 0.0) return {0.5, 0.0, 0.0, 1.0};
-  double j[4];
-  bessel_j_orders(3, x, std::span<double>(j, 4));
-  return {j[1] / x, j[2] / x, j[3] / x, j[0]};
-}
-
-/// The factor list with a fixed translation T(-t) in front: its product's position is x - t.
-std::vector<SE2FactorPtr> shifted(const std::vector<SE2FactorPtr>& factors,
-                                  const Eigen::Vector2d& t) {
-  std::vector<SE2FactorPtr> out;
-  if (t.norm() > 0.0) out.push_back(make_fixed_transform(SE2::translation(-t.x(), -t.y())));
-  out.insert(out.end(), factors.begin(), factors.end());
-  return out;
 }
 
 /// Row `start` (index m = start) of the product F_K^omega ... F_1^omega at every node: twisted
@@ -83,44 +64,128 @@ Eigen::MatrixXcd propagate(const SE2SpectrumPlan& plan, const std::vector<SE2Fac
   return rows;
 }
 
-/// sum_k mu_k column(k) eps J_1(p_k eps)/p_k.
+/// Column n of rows F at every node, F = the transform of the fixed translation h = T(-t): the
+/// product of a factor list with T(-t) in front (its position is x - t), whose last (base)
+/// factor it is, from the unshifted product's rows alone. entry(m, n) of F is
+/// (-i)^(m-n) e^{-i (m-n) phi} J_{m-n}(p r), (r, phi) the polar form of h (eq. 4, as the plan's
+/// fixed transforms compute it); the Bessel values of this one length are made here, not cached
+/// in the plan, so that a query about a new point leaves the shared plan as it was.
+Eigen::VectorXcd shifted_column(const SE2SpectrumPlan& plan, const Eigen::MatrixXcd& rows,
+                                const Eigen::Vector2d& t, int n) {
+  const int band = plan.band_limit();
+  if (!(t.norm() > 0.0)) return rows.col(n + band);
+  const SE2 h = SE2::translation(-t.x(), -t.y());
+  const double r = h.r(), phi = h.phi();
+  const auto nodes = static_cast<std::size_t>(rows.rows());
+  const int top = band + std::abs(n);  // the largest |m - n|
+  std::vector<double> arguments(plan.quadrature().nodes);
+  for (double& x : arguments) x *= r;
+  std::vector<double> bessel(static_cast<std::size_t>(top + 1) * nodes);  // [order][node]
+  bessel_j_order_major(top, arguments, bessel);
+  Eigen::VectorXcd out = Eigen::VectorXcd::Zero(static_cast<Eigen::Index>(nodes));
+  for (int m = -band; m <= band; ++m) {
+    const int d = m - n;
+    const cd phase =
+        (d < 0 && (-d) % 2 ? -1.0 : 1.0) * detail::i_power(-d) * std::polar(1.0, -d * phi);
+    const double* j = bessel.data() + static_cast<std::size_t>(std::abs(d)) * nodes;
+    const cd* v = rows.col(m + band).data();
+    for (std::size_t k = 0; k < nodes; ++k)
+      out(static_cast<Eigen::Index>(k)) += v[k] * (phase * j[k]);
+  }
+  return out;
+}
+
+/// J_0(p_k r) and J_1(p_k r) at every node (one vectorised table, bessel_j_order_major()).
+struct NodeBessel {
+  std::vector<double> values;  // J_0 at [k], J_1 at [nodes + k]
+  NodeBessel(const RadialQuadrature& q, double r) : values(2 * q.size()) {
+    std::vector<double> arguments(q.nodes);
+    for (double& x : arguments) x *= r;
+    bessel_j_order_major(1, arguments, values);
+  }
+};
+
+/// sum_k mu_k column(k) eps J_1(p_k eps)/p_k (eps^2 / 2 at a node p = 0).
 cd disc_sum(const SE2SpectrumPlan& plan, const Eigen::VectorXcd& column, double eps) {
   const auto& q = plan.quadrature();
+  const NodeBessel b(q, eps);
+  const double* j1 = b.values.data() + q.size();
   cd sum = 0.0;
-  for (std::size_t k = 0; k < q.size(); ++k)
-    sum += q.weights[k] * column(static_cast<Eigen::Index>(k)) *
-           (eps * eps * bessel_ratios(q.nodes[k] * eps).j1);
+  for (std::size_t k = 0; k < q.size(); ++k) {
+    const double kernel = q.nodes[k] > 0.0 ? eps * j1[k] / q.nodes[k] : 0.5 * eps * eps;
+    sum += q.weights[k] * column(static_cast<Eigen::Index>(k)) * kernel;
+  }
   return sum;
 }
 
-double disc_from_row(const SE2SpectrumPlan& plan, const Eigen::MatrixXcd& row, double eps) {
-  return disc_sum(plan, row.col(plan.band_limit()), eps).real();
-}
+/// The disc probability about a row's origin as a function of the radius,
+///   P(r) = sum_k a_k r J_1(p_k r)/p_k,  a_k = mu_k Re column_k,
+/// and its derivative P'(r) = sum_k a_k r J_0(p_k r) (d/dr [r J_1(p r)/p] = r J_0(p r)): the
+/// probability density of |x - x0| at r.
+class DiscSeries {
+ public:
+  DiscSeries(const SE2SpectrumPlan& plan, const Eigen::VectorXcd& column) : q_(plan.quadrature()) {
+    a_.resize(q_.size());
+    for (std::size_t k = 0; k < q_.size(); ++k)
+      a_[k] = q_.weights[k] * column(static_cast<Eigen::Index>(k)).real();
+  }
+  double operator()(double r) const { return evaluate(r, false).first; }
+  /// (P(r), P'(r)).
+  std::pair<double, double> with_derivative(double r) const { return evaluate(r, true); }
 
-/// The radius about the row's origin holding probability q: the first crossing of q on a scan of
-/// [0, r_max] in 1000 steps, refined by bisection (the scan keeps the search away from radii the
-/// p-grid no longer represents, where the computed probability need not be monotone); r_max if
-/// the probability never reaches q.
-double radius_for(const SE2SpectrumPlan& plan, const Eigen::MatrixXcd& row, double q,
-                  double r_max) {
-  constexpr int kScan = 1000;
-  double lo = 0.0, hi = r_max;
-  bool found = false;
-  for (int k = 1; k <= kScan && !found; ++k) {
-    const double r = r_max * k / kScan;
-    if (disc_from_row(plan, row, r) >= q) {
-      hi = r;
-      found = true;
-    } else {
-      lo = r;
+ private:
+  std::pair<double, double> evaluate(double r, bool derivative) const {
+    const NodeBessel b(q_, r);
+    const std::size_t n = q_.size();
+    double p = 0.0, dp = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      p += a_[k] * (q_.nodes[k] > 0.0 ? r * b.values[n + k] / q_.nodes[k] : 0.5 * r * r);
+      if (derivative) dp += a_[k] * r * b.values[k];
     }
+    return {p, dp};
   }
-  if (!found) return r_max;
-  for (int i = 0; i < 200 && hi - lo > 1e-15 * r_max; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (disc_from_row(plan, row, mid) < q ? lo : hi) = mid;
+  const RadialQuadrature& q_;
+  std::vector<double> a_;
+};
+
+/// The radius about the series' origin holding probability q, or r_max if the probability never
+/// reaches it. The first crossing of q on the grid r_max j / 1024: a scan of 32 coarse steps to
+/// the first at or above q, then of the 32 fine steps inside it (scans keep the search away from
+/// radii the p-grid no longer represents, where the computed probability need not be monotone;
+/// the two-level scan can miss a crossing only where P falls back below q within one coarse
+/// step). Then Newton's method on P(r) - q inside that bracket, with P' the density of |x - x0|,
+/// bisecting whenever a step would leave the bracket, to a step below 1e-15 r_max.
+double radius_for(const DiscSeries& disc, double q, double r_max) {
+  constexpr int kSteps = 32;
+  double lo = 0.0, hi = r_max, p_lo = 0.0, p_hi = 0.0;
+  bool found = false;
+  for (int level = 0; level < 2; ++level) {
+    const double from = lo, step = (level == 0 ? r_max : hi - lo) / kSteps;
+    found = false;
+    for (int k = 1; k <= kSteps && !found; ++k) {
+      const double r = level == 0 || k < kSteps ? from + step * k : hi;
+      const double p = disc(r);
+      if (p >= q) {
+        hi = r, p_hi = p;
+        found = true;
+      } else {
+        lo = r, p_lo = p;
+      }
+    }
+    if (!found) return r_max;
   }
-  return 0.5 * (lo + hi);
+  // Start from the chord's crossing.
+  double r = p_hi > p_lo ? lo + (hi - lo) * (q - p_lo) / (p_hi - p_lo) : 0.5 * (lo + hi);
+  for (int i = 0; i < 100; ++i) {
+    const auto [p, dp] = disc.with_derivative(r);
+    (p < q ? lo : hi) = r;
+    double next = r - (p - q) / dp;
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    const bool converged = std::abs(next - r) <= 1e-15 * r_max || hi - lo <= 1e-15 * r_max;
+    r = next;
+    if (converged) break;
+  }
+  return r;
 }
 
 /// A bound on the real angle |theta| of a tool-frame product: the sum of the factors' bounds, or,
@@ -215,9 +280,9 @@ void QuerySpec::validate() const {
 std::vector<double> disc_probabilities(const SE2SpectrumPlan& plan, const PoseModel& model,
                                        const Eigen::Vector2d& target, std::span<const double> eps) {
   const Eigen::Vector2d t = model.frame.inverse().act(target);
-  const Eigen::MatrixXcd row = plan.position_row(shifted(model.factors, t));
+  const DiscSeries disc(plan, shifted_column(plan, plan.position_row(model.factors), t, 0));
   std::vector<double> out;
-  for (double e : eps) out.push_back(disc_from_row(plan, row, e));
+  for (double e : eps) out.push_back(disc(e));
   return out;
 }
 
@@ -232,13 +297,14 @@ QueryAnswers answer_queries(const SE2SpectrumPlan& plan, const PoseModel& model,
   a.target_local = t;
   const int band = plan.band_limit();
   const auto& quad = plan.quadrature();
-  const std::vector<SE2FactorPtr> around_target = shifted(model.factors, t);
-  const Eigen::MatrixXcd row = plan.position_row(around_target);
+  // One product of the factors; every shifted question reads it through shifted_column().
+  const Eigen::MatrixXcd origin_row = plan.position_row(model.factors);
+  const DiscSeries about_target(plan, shifted_column(plan, origin_row, t, 0));
   const double reach = t.norm() + model.support_radius;
 
-  for (double e : spec.eps) a.disc.push_back({e, disc_from_row(plan, row, e)});
+  for (double e : spec.eps) a.disc.push_back({e, about_target(e)});
   for (double q : spec.radius_probabilities)
-    a.radii.push_back({q, radius_for(plan, row, q, reach)});
+    a.radii.push_back({q, radius_for(about_target, q, reach)});
 
   // The disc integrals oscillate in p at up to eps + |x - x0|: warn when that exceeds what the
   // p-grid integrates (~ 0.6 pi / largest node gap, i.e. ~1.2 order / panel width), with |x|
@@ -252,7 +318,7 @@ QueryAnswers answer_queries(const SE2SpectrumPlan& plan, const PoseModel& model,
   const double eps_max =
       spec.eps.empty() ? 0.0 : *std::max_element(spec.eps.begin(), spec.eps.end());
   const double extent =
-      radius_for(plan, plan.position_row(model.factors), 1.0 - 1e-4, model.support_radius);
+      radius_for(DiscSeries(plan, origin_row.col(band)), 1.0 - 1e-4, model.support_radius);
   if (t.norm() + extent + eps_max > resolved)
     a.warnings.push_back("the p-grid integrates distances up to ~" + std::to_string(resolved) +
                          " but the queries reach " + std::to_string(t.norm() + extent + eps_max) +
@@ -315,9 +381,13 @@ QueryAnswers answer_queries(const SE2SpectrumPlan& plan, const PoseModel& model,
     // Psi_e(omega_j) for every eps from one propagation per frequency.
     auto psi = [&](int j) {
       const double omega = j * step;
-      Eigen::MatrixXcd r = model.tool_frame || j == 0 ? propagate(plan, around_target, 0, omega)
-                                                      : propagate(plan, around_target, j, 0.0);
-      const Eigen::VectorXcd column = r.col(model.tool_frame || j == 0 ? band : band + j);
+      // Row 0 twisted by omega (tool frame), or row j (base frame), of the unshifted product;
+      // the shift T(-t) is its last factor, a translation (not twisted: theta = 0).
+      const int n = model.tool_frame || j == 0 ? 0 : j;
+      const Eigen::VectorXcd column = shifted_column(
+          plan,
+          j == 0 ? origin_row : propagate(plan, model.factors, n, model.tool_frame ? omega : 0.0),
+          t, n);
       std::vector<cd> values;
       for (double e : spec.eps) values.push_back(disc_sum(plan, column, e));
       return values;
@@ -373,8 +443,7 @@ QueryAnswers answer_queries(const SE2SpectrumPlan& plan, const PoseModel& model,
   // Highest-density regions on a grid about the mean (local frame).
   if (!spec.hdr_probabilities.empty()) {
     const Eigen::Vector2d centre = inverse.act(a.moments.mean);
-    const auto about_mean = shifted(model.factors, centre);
-    const Eigen::MatrixXcd mrow = plan.position_row(about_mean);
+    const DiscSeries about_mean(plan, shifted_column(plan, origin_row, centre, 0));
     const double limit = centre.norm() + model.support_radius;
     // The grid holds the largest region asked for with room to spare: the disc about the mean
     // holding 1 - (1 - q_max)/10 of the probability (a highest-density region of probability q
@@ -383,14 +452,14 @@ QueryAnswers answer_queries(const SE2SpectrumPlan& plan, const PoseModel& model,
     const double q_max =
         *std::max_element(spec.hdr_probabilities.begin(), spec.hdr_probabilities.end());
     const double half =
-        std::min(limit, 1.1 * radius_for(plan, mrow, 1.0 - 0.1 * (1.0 - q_max), limit));
+        std::min(limit, 1.1 * radius_for(about_mean, 1.0 - 0.1 * (1.0 - q_max), limit));
     const std::size_t n = spec.hdr_grid_count;
     a.hdr_origin = centre;
     a.hdr_grid = make_cartesian_grid(-half, half, n, "");
     a.hdr_grid.allocate();
     // The density comes from the unshifted row: a shifted row is exact in its column 0 (all the
     // disc queries use), but its other columns would need a band limit ~ p_max |shift| more.
-    const SE2PositionDensity unshifted(plan, plan.position_row(model.factors),
+    const SE2PositionDensity unshifted(plan, origin_row,
                                        centre.norm() + half * std::numbers::sqrt2 * 1.01);
     const auto density = [&](double x, double y) {
       return unshifted(centre.x() + x, centre.y() + y);

@@ -124,8 +124,11 @@ SE2SpectrumPlan::SE2SpectrumPlan(int band_limit, RadialQuadrature quadrature)
 }
 
 const SE2SpectrumPlan::TranslationTables& SE2SpectrumPlan::translation_tables(double r) const {
-  auto it = translation_cache_.find(r);
-  if (it != translation_cache_.end()) return *it->second;
+  // References stay valid after the lock is released: map nodes do not move, and the tables
+  // are never erased or changed once built.
+  const std::lock_guard<std::mutex> lock(translation_cache_->mutex);
+  auto it = translation_cache_->tables.find(r);
+  if (it != translation_cache_->tables.end()) return *it->second;
   std::vector<double> arguments(quadrature_.nodes);
   for (double& x : arguments) x *= r;
   auto tables = std::make_unique<TranslationTables>();
@@ -145,7 +148,7 @@ const SE2SpectrumPlan::TranslationTables& SE2SpectrumPlan::translation_tables(do
       }
     tables->bandwidth = std::max(tables->bandwidth, tables->node_bandwidth[k]);
   }
-  return *translation_cache_.emplace(r, std::move(tables)).first->second;
+  return *translation_cache_->tables.emplace(r, std::move(tables)).first->second;
 }
 
 int SE2SpectrumPlan::translation_bandwidth(double r) const {

@@ -9,6 +9,7 @@
 #include <complex>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -88,8 +89,9 @@ struct RadialQuadrature {
 
 /// Plan for spectra: a band limit, a p-grid, and cached Bessel values J_k(p_j r), k = 0..2M, for
 /// each distinct translation length r the factors use. Building is cheap; the caches fill on
-/// first use and are reused by every later chain with the same lengths (same grids, new error
-/// parameters: the design-loop case). Not thread-safe while caches fill.
+/// first use (under a lock, so one plan may be shared by threads) and are reused by every later
+/// chain with the same lengths (same grids, new error parameters: the design-loop case). A table
+/// is a pure function of its length: what was cached before never changes a result.
 class SE2SpectrumPlan {
  public:
   /// @throws InvalidInput for band_limit outside [0, kMaxBandLimit] or an invalid quadrature.
@@ -148,7 +150,11 @@ class SE2SpectrumPlan {
   int threads_ = 0;
   RunPowerPolicy run_power_policy_ = RunPowerPolicy::automatic;
   const TranslationTables& translation_tables(double r) const;
-  mutable std::map<double, std::unique_ptr<TranslationTables>> translation_cache_;
+  struct TranslationCache {
+    std::mutex mutex;  // held while a table is looked up or built; entries are never removed
+    std::map<double, std::unique_ptr<TranslationTables>> tables;
+  };
+  std::unique_ptr<TranslationCache> translation_cache_ = std::make_unique<TranslationCache>();
 };
 
 }  // namespace kinerr
