@@ -5,6 +5,7 @@
 // frame); every query against a seeded Monte Carlo run with tolerances from its standard errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <memory>
@@ -12,9 +13,11 @@
 #include <vector>
 
 #include "kinerr/circle/joint_error_families.hpp"
+#include "kinerr/core/bessel.hpp"
 #include "kinerr/core/errors.hpp"
 #include "kinerr/se2/chain.hpp"
 #include "kinerr/se2/factorize.hpp"
+#include "kinerr/se2/factors.hpp"
 #include "kinerr/se2/link_error.hpp"
 #include "kinerr/se2/queries.hpp"
 #include "kinerr/se2/synthesis.hpp"
@@ -54,6 +57,56 @@ TEST(Queries, DiscFormulaEqualsTheDensityIntegratedOverTheDisc) {
     }
     const double closed = disc_probabilities(plan, model, x0, std::vector<double>{eps})[0];
     EXPECT_NEAR(closed, integral, 1e-9) << "eps " << eps;
+  }
+}
+
+TEST(Queries, ShiftedQuestionsEqualTheProductWithTheTranslationInFront) {
+  // The queries read a shift T(-x0) from the unshifted product (se2/queries.cpp, shifted_column);
+  // the reference is the plan's own product of the factor list with the fixed transform T(-x0)
+  // in front, summed here with bessel_j(). Both are the same truncated product in another order
+  // of summation: 1e-13 leaves room for rounding in sums of ~800 terms of modulus <= 1.
+  const SE2Chain chain = paper_chain(0.1, 3);
+  const SE2SpectrumPlan plan(40, RadialQuadrature::gauss_legendre(60.0, 40, 10));
+  const PoseModel model = base_frame_model(chain);
+  for (const Eigen::Vector2d x0 : {Eigen::Vector2d(1.2, 1.7), Eigen::Vector2d(-0.4, 2.9)}) {
+    std::vector<SE2FactorPtr> shifted{make_fixed_transform(SE2::translation(-x0.x(), -x0.y()))};
+    shifted.insert(shifted.end(), model.factors.begin(), model.factors.end());
+    const Eigen::MatrixXcd row = plan.position_row(shifted);
+    const auto& q = plan.quadrature();
+    for (double eps : {0.1, 0.3, 0.6}) {
+      double reference = 0.0;
+      for (std::size_t k = 0; k < q.size(); ++k)
+        reference += q.weights[k] * row(static_cast<Eigen::Index>(k), 40).real() * eps *
+                     bessel_j(1, q.nodes[k] * eps) / q.nodes[k];
+      EXPECT_NEAR(disc_probabilities(plan, model, x0, std::vector<double>{eps})[0], reference,
+                  1e-13)
+          << "eps " << eps;
+    }
+  }
+}
+
+TEST(Queries, RadiusIsTheFirstCrossingOfItsProbability) {
+  // The radius search (bracketing scans, then Newton on P(r) - q): P at the radius is q to
+  // ~1e-14 (rounding in P), and P stays below q on 400 radii short of it (the first crossing).
+  const SE2Chain chain = paper_chain(0.1, 3);
+  const SE2SpectrumPlan plan(40, RadialQuadrature::gauss_legendre(60.0, 40, 10));
+  const PoseModel model = base_frame_model(chain);
+  QuerySpec spec;
+  spec.target = chain.nominal_end_pose();
+  spec.eps = {};
+  spec.radius_probabilities = {0.05, 0.5, 0.9, 0.99, 0.9999};
+  spec.hdr_probabilities = {};
+  spec.moments = false;
+  const QueryAnswers a = answer_queries(plan, model, spec);
+  ASSERT_EQ(a.radii.size(), spec.radius_probabilities.size());
+  const Eigen::Vector2d x0 = spec.target.translation();
+  for (const auto& r : a.radii) {
+    std::vector<double> below;
+    for (int i = 1; i <= 400; ++i) below.push_back(r.radius * i / 400.0 * (1.0 - 1e-9));
+    const double at = disc_probabilities(plan, model, x0, std::vector<double>{r.radius})[0];
+    EXPECT_NEAR(at, r.probability, 1e-12) << "q " << r.probability;
+    const std::vector<double> p = disc_probabilities(plan, model, x0, below);
+    EXPECT_LT(*std::max_element(p.begin(), p.end()), r.probability) << "q " << r.probability;
   }
 }
 

@@ -155,6 +155,29 @@ TEST_P(SweepMonteCarlo, PerPoseAnswersAgree) {
 }
 INSTANTIATE_TEST_SUITE_P(Frames, SweepMonteCarlo, ::testing::Values("base"));
 
+TEST(SweepThreads, PosesDoNotDependOnTheThreadCount) {
+  // Poses run in parallel on one shared plan: every number must be the same bit for bit on 1, 2
+  // and 3 threads (3 does not divide the 5 poses evenly), HDR areas included.
+  const std::string sweep =
+      "sweep: {list: [[0, 0, 0], [0, 90, -45], [30, 150, 150], [0, -120, 60], [10, 20, 30]]}\n";
+  std::string text = config_text(sweep);
+  text.replace(text.find("hdr: []"), 7, "hdr: [0.9], hdr_grid: 32");
+  std::vector<SweepTable> tables;
+  for (int threads : {1, 2, 3}) {
+    const auto config =
+        parse_sweep_config("threads: " + std::to_string(threads) + "\n" + text, "t");
+    ASSERT_EQ(config.run.threads, threads);
+    tables.push_back(run_sweep(config, shard_range(config.sweep.poses.size(), 1, 1)));
+  }
+  for (std::size_t i = 1; i < tables.size(); ++i) {
+    ASSERT_EQ(tables[i].values.size(), tables[0].values.size());
+    EXPECT_EQ(std::memcmp(tables[i].values.data(), tables[0].values.data(),
+                          tables[0].values.size() * sizeof(double)),
+              0)
+        << "threads " << i + 1;
+  }
+}
+
 TEST(SweepConfig, ToolFrameIsRefused) {
   std::string text = config_text("sweep: {list: [[0, 0, 0]]}\n");
   text.replace(text.find("fourier:\n"), 9, "fourier:\n  frame: tool\n");
