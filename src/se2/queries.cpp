@@ -149,34 +149,30 @@ class DiscSeries {
 };
 
 /// The radius about the series' origin holding probability q, or r_max if the probability never
-/// reaches it. The first crossing of q on the grid r_max j / 1024: a scan of 32 coarse steps to
-/// the first at or above q, then of the 32 fine steps inside it (scans keep the search away from
-/// radii the p-grid no longer represents, where the computed probability need not be monotone;
-/// the two-level scan can miss a crossing only where P falls back below q within one coarse
-/// step). Then Newton's method on P(r) - q inside that bracket, with P' the density of |x - x0|,
-/// bisecting whenever a step would leave the bracket, to a step below 1e-15 r_max.
+/// reaches it: the first of the radii r_max k / 64 (k = 1..64) at or above q brackets it (the
+/// scan keeps the search away from radii the p-grid no longer represents, where the computed
+/// probability need not be monotone), then Newton's method on P(r) - q inside the bracket, with
+/// P' the density of |x - x0|, bisecting whenever a step would leave it, to a step below
+/// 1e-15 r_max. Where P is monotone (every radius the p-grid resolves) the crossing in the
+/// bracket is the only one.
 double radius_for(const DiscSeries& disc, double q, double r_max) {
-  constexpr int kSteps = 32;
+  constexpr int kSteps = 64;
   double lo = 0.0, hi = r_max, p_lo = 0.0, p_hi = 0.0;
   bool found = false;
-  for (int level = 0; level < 2; ++level) {
-    const double from = lo, step = (level == 0 ? r_max : hi - lo) / kSteps;
-    found = false;
-    for (int k = 1; k <= kSteps && !found; ++k) {
-      const double r = level == 0 || k < kSteps ? from + step * k : hi;
-      const double p = disc(r);
-      if (p >= q) {
-        hi = r, p_hi = p;
-        found = true;
-      } else {
-        lo = r, p_lo = p;
-      }
+  for (int k = 1; k <= kSteps && !found; ++k) {
+    const double r = k < kSteps ? r_max * k / kSteps : r_max;
+    const double p = disc(r);
+    if (p >= q) {
+      hi = r, p_hi = p;
+      found = true;
+    } else {
+      lo = r, p_lo = p;
     }
-    if (!found) return r_max;
   }
+  if (!found) return r_max;
   // Start from the chord's crossing.
   double r = p_hi > p_lo ? lo + (hi - lo) * (q - p_lo) / (p_hi - p_lo) : 0.5 * (lo + hi);
-  for (int i = 0; i < 100; ++i) {
+  for (int i = 0; i < 200; ++i) {
     const auto [p, dp] = disc.with_derivative(r);
     (p < q ? lo : hi) = r;
     double next = r - (p - q) / dp;
@@ -317,8 +313,11 @@ QueryAnswers answer_queries(const SE2SpectrumPlan& plan, const PoseModel& model,
           : 0.6 * representable_radius(quad);
   const double eps_max =
       spec.eps.empty() ? 0.0 : *std::max_element(spec.eps.begin(), spec.eps.end());
+  // The extent is at most the support radius: no search where even that stays resolved.
   const double extent =
-      radius_for(DiscSeries(plan, origin_row.col(band)), 1.0 - 1e-4, model.support_radius);
+      t.norm() + model.support_radius + eps_max > resolved
+          ? radius_for(DiscSeries(plan, origin_row.col(band)), 1.0 - 1e-4, model.support_radius)
+          : 0.0;
   if (t.norm() + extent + eps_max > resolved)
     a.warnings.push_back("the p-grid integrates distances up to ~" + std::to_string(resolved) +
                          " but the queries reach " + std::to_string(t.norm() + extent + eps_max) +
