@@ -4,7 +4,10 @@
 # (libFuzzer and the sanitizer runtimes) and llvm-14 (llvm-symbolizer, for readable reports) are
 # for scripts/fuzz.sh, clang-format-14 for the format test; urdfdom reads URDF arms, Orocos KDL
 # (LGPL, tests only) checks their forward kinematics; GNU parallel, pandas, nbconvert and
-# ipykernel are for the sweep, Python and notebook tests.
+# ipykernel are for the sweep, Python and notebook tests; slurmctld and slurmd (with their
+# dependencies munge and slurm-client) for the one-node Slurm array of tests/cli/test_sweep.sh
+# (scripts/slurm-one-node.sh starts its own daemons with their own configuration, key and ports,
+# whether or not the system's services run).
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
@@ -16,6 +19,7 @@ packages=(
   clang-14 libclang-rt-14-dev llvm-14 clang-format-14
   liburdfdom-dev liborocos-kdl-dev
   parallel python3-pandas jupyter-nbconvert python3-ipykernel
+  slurmctld slurmd
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -20,11 +20,21 @@ dir=$(mktemp -d /tmp/kinerr-slurm.XXXXXX)
 pids=()
 cleanup() {
   for p in "${pids[@]}"; do kill "$p" 2> /dev/null; done
+  # The daemons write their state and logs as they stop: remove the directory once they are gone.
+  for _ in $(seq 100); do
+    alive=no
+    for p in "${pids[@]}"; do kill -0 "$p" 2> /dev/null && alive=yes; done
+    [ "$alive" = no ] && break
+    sleep 0.1
+  done
   rm -rf "$dir"
 }
 trap cleanup EXIT
 mkdir -p "$dir"/{spool,state,munge,log} "$out"
 host=$(hostname -s)
+# Two ports from 20000-59998, so that two runs at once (two test suites) rarely meet; a port in
+# use makes the node fail to come up, which is reported as a skip below.
+port=$((20000 + 2 * (RANDOM % 20000)))
 cpus=$(nproc)
 # munge with its own key and socket, so that nothing outside $dir is touched.
 dd if=/dev/urandom of="$dir/munge/key" bs=1024 count=1 2> /dev/null
@@ -46,8 +56,8 @@ SlurmctldPidFile=$dir/slurmctld.pid
 SlurmdPidFile=$dir/slurmd.pid
 SlurmctldLogFile=$dir/log/slurmctld.log
 SlurmdLogFile=$dir/log/slurmd.log
-SlurmctldPort=16817
-SlurmdPort=16818
+SlurmctldPort=$port
+SlurmdPort=$((port + 1))
 ProctrackType=proctrack/linuxproc
 TaskPlugin=task/none
 SchedulerType=sched/builtin

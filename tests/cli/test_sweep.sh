@@ -66,18 +66,19 @@ grep -q 'shard 2/4 is missing or unfinished' "$work/stderr" || fail "merge did n
 grep -q 'shard-2-of-4' "$work/stderr" && fail "resume reused the half-written shard 2"
 same_as_one "$work/par" "resumed"
 
-# A shard killed while computing leaves nothing that merge accepts.
-"$kinerr" sweep "$src/examples/sweep-3r-workspace.yaml" --shard 1/1 --out "$work/killed" --progress never \
-  > /dev/null 2>&1 &
+# A shard killed while computing leaves nothing that merge accepts: 10 000 poses (~10 CPU-s on
+# the 2-core machine) killed after 1 s.
+sed 's/grid: \[\[0, 0, 1\], \[-150, 150, 11\], \[-150, 150, 11\]\]/grid: [[0, 0, 1], [-150, 150, 100], [-150, 150, 100]]/' \
+  "$src/examples/sweep-3r-workspace.yaml" > "$work/large.yaml"
+grep -q '\[-150, 150, 100\]' "$work/large.yaml" || fail "could not enlarge the example's grid"
+"$kinerr" sweep "$work/large.yaml" --shard 1/1 --out "$work/killed" --progress never > /dev/null 2>&1 &
 pid=$!
 sleep 1
-kill -9 "$pid" 2> /dev/null && killed=yes || killed=no
+kill -9 "$pid" 2> /dev/null || fail "the 10 000-pose shard ended within 1 s: the kill was not tested"
 wait "$pid" 2> /dev/null
-"$kinerr" merge "$src/examples/sweep-3r-workspace.yaml" --shards 1 --out "$work/killed" > /dev/null 2>&1
+"$kinerr" merge "$work/large.yaml" --shards 1 --out "$work/killed" > /dev/null 2>&1
 code=$?
-if [ "$killed" = yes ]; then
-  [ "$code" -eq 2 ] || fail "merge accepted the shard of a killed process (exit $code)"
-fi
+[ "$code" -eq 2 ] || fail "merge accepted the shard of a killed process (exit $code)"
 
 for bad in 0/4 5/4 -1/4 2 x/4; do
   "$kinerr" sweep "$work/small.yaml" --shard "$bad" --out "$work/bad" > /dev/null 2> "$work/stderr"
