@@ -177,6 +177,22 @@ int main(int argc, char** argv) {
     cases.push_back(c);
   }
   {
+    Case c{"joint queries, M=30, 800 p", "fourier_queries", "row_madd",
+           base_config(paper_chain(0.1, 3))};
+    c.config.fourier = true;
+    c.config.fourier_spec.band_limit = 30;
+    c.config.fourier_spec.quadrature = RadialQuadrature::gauss_legendre(120.0, 80, 10);
+    c.config.orientation = OrientationGridSpec{36, std::nullopt};
+    QuerySpec q;
+    q.target = c.config.chain.nominal_end_pose();
+    q.eps = {0.25, 0.5};
+    q.delta = {0.1};
+    q.radius_probabilities.clear();
+    q.hdr_probabilities.clear();
+    c.config.queries = q;
+    cases.push_back(c);
+  }
+  {
     Case c{"accurate path p_max 150, 160x160", "fourier", "accurate_point",
            base_config(paper_chain(0.1, 3))};
     c.config.fourier = true;

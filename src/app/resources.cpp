@@ -313,32 +313,54 @@ class Estimator {
     results("fourier");
   }
 
-  /// answer_queries(): about five spectrum rows (about the target, the model, the moments), one
-  /// per orientation frequency for the joint queries (up to M in the base frame; in the tool frame
-  /// until the terms fade, kToolFrequencies assumed of at most max_frequencies), and two position
-  /// densities on the highest-density grid.
+  /// answer_queries() (se2/queries.cpp): one spectrum row, read about each point asked for (the
+  /// target; the mean, for the highest-density grid) through that point's shift column (a table
+  /// of M + 1 Bessel orders and 2M + 1 multiply-adds per node); the disc series once per eps and
+  /// about kRadiusEvaluations times per radius (a 64-step bracket and Newton), also for the
+  /// 0.9999 extent and the grid's half-width, 2 Bessel values per node each; on the
+  /// highest-density grid one radial table and 2 x 2 Gauss points per cell, then the cells'
+  /// sort. Joint queries: one row per orientation frequency (j = 1..M in the base frame; in the
+  /// tool frame until the terms fade, kToolFrequencies assumed, at most max_frequencies), with
+  /// its shift column of up to 2M + 1 orders.
   void queries(int band, double nodes, double row_madds, double p_max, double reach) {
-    constexpr double kRows = 5.0, kToolFrequencies = 512.0;
+    constexpr double kRadiusEvaluations = 80.0, kToolFrequencies = 512.0;
     const QuerySpec& q = *config_.queries;
     const double hdr = static_cast<double>(q.hdr_grid_count);
-    const double m1 = band + 1.0;
+    const bool with_hdr = !q.hdr_probabilities.empty();
+    const double m1 = band + 1.0, d = 2.0 * band + 1.0;
     const double row_seconds = parallel(nodes * row_madds * k_.row_madd);
+    const double points = with_hdr ? 2.0 : 1.0;  // shift columns: the target, the mean
+    const double column_seconds = nodes * (m1 * k_.bessel_value + d * k_.synthesis_madd);
+    const double radii =
+        static_cast<double>(q.radius_probabilities.size()) + (with_hdr ? 2.0 : 1.0);
+    const double disc_seconds = (static_cast<double>(q.eps.size()) + kRadiusEvaluations * radii) *
+                                2.0 * nodes * k_.bessel_value;
     const double table_rows = std::ceil(2.0 * reach * 2.0 * p_max) + 19.0;
+    const double grid_seconds =
+        with_hdr ? parallel(table_rows * nodes * m1 * (k_.bessel_value + k_.synthesis_madd) +
+                            4.0 * hdr * hdr * (16.0 * m1 * k_.synthesis_madd + k_.grid_point)) +
+                       hdr * hdr * k_.query_point
+                 : 0.0;
     add("fourier_queries", "queries.hdr_grid",
-        count_text(hdr) + " x " + count_text(hdr) + " highest-density points",
-        3.0 * hdr * hdr * kDoubleBytes + (table_rows + nodes) * m1 * kComplexBytes, false,
-        kRows * row_seconds +
-            2.0 * parallel(table_rows * nodes * m1 * (k_.bessel_value + k_.synthesis_madd)) +
-            2.0 * hdr * hdr * (k_.query_point + 16.0 * m1 * k_.synthesis_madd));
+        "one spectrum row, " + count_text(points) + " shift columns" +
+            (with_hdr ? ", " + count_text(hdr) + " x " + count_text(hdr) + " highest-density cells"
+                      : std::string()),
+        nodes * (d + m1) * kComplexBytes +
+            (with_hdr ? 3.0 * hdr * hdr * kDoubleBytes + (table_rows + nodes) * m1 * kComplexBytes
+                      : 0.0),
+        false, row_seconds + points * column_seconds + disc_seconds + grid_seconds);
     if (!q.delta.empty() && !q.eps.empty()) {
       const double frequencies =
           config_.fourier_spec.frame == "tool"
               ? std::min(kToolFrequencies, static_cast<double>(q.max_frequencies))
-              : m1;
+              : static_cast<double>(band);
+      const double joint_column = nodes * (d * k_.bessel_value + d * k_.synthesis_madd);
+      const double joint_discs = static_cast<double>(q.eps.size()) * 2.0 * nodes * k_.bessel_value;
       add("fourier_queries", "queries.delta",
           "joint queries: " + count_text(frequencies) + " twisted spectrum rows (M = " +
               std::to_string(band) + ", " + count_text(nodes) + " p nodes)",
-          2.0 * nodes * (2.0 * band + 1) * kComplexBytes, false, frequencies * row_seconds);
+          2.0 * nodes * d * kComplexBytes, false,
+          frequencies * (row_seconds + parallel(joint_column + joint_discs)));
     }
   }
 

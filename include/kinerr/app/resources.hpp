@@ -35,7 +35,7 @@ struct CostConstants {
   double exact_point = 180e-6;        ///< exact reference: one position or orientation point
   double exact_full_point = 2e-6;     ///< exact reference: one (x, y, theta) point
   double gaussian_point = 12e-6;      ///< Gaussian methods: one grid point
-  double query_point = 3e-6;          ///< queries: one point of the highest-density grid
+  double query_point = 0.3e-6;        ///< queries: one highest-density cell's sort and sums
   double accurate_point = 1e-6;       ///< accurate Fourier path: one grid point
   /// Parallel work on T threads takes 1 / (1 + parallel_efficiency (T - 1)) of its one-core time:
   /// low, because the project machine is shared (two cores, several processes) and estimates should
