@@ -7,7 +7,8 @@
 //    moments, on all threads; then Monte Carlo of the same queries at 16 of those poses, 2^18 =
 //    262 144 draws each (binomial standard error <= 1e-3 for any probability), on all threads.
 //    Counters: wall and CPU seconds of the sweep, per pose for both, and the ratios. Argument
-//    `resolution`: 0 the example's, 1 the coarser one that meets the target's 1e-3 (below).
+//    `resolution`: 0 the example's, 1 the coarser one that meets the target's 1e-3 (below);
+//  - BM_Sweep3RJoint: 4 poses, joint (disc x orientation window) queries, one thread.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -56,6 +57,17 @@ void BM_Sweep3R(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(range.last - range.first));
 }
 BENCHMARK(BM_Sweep3R)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+
+// Joint (disc x orientation window) queries, the costliest kind: 4 poses, two discs and one
+// window (P(|x - x0| < eps, |theta - theta0| < 0.1)), one thread, base frame.
+void BM_Sweep3RJoint(benchmark::State& state) {
+  const kinerr::SweepConfig c = config("1", "{eps: [0.25, 0.5], delta: [0.1], radii: [], hdr: []}",
+                                       "[[0, 0, 1], [-150, 150, 2], [-150, 150, 2]]");
+  const auto range = kinerr::shard_range(c.sweep.poses.size(), 1, 1);
+  for (auto _ : state) benchmark::DoNotOptimize(kinerr::run_sweep(c, range).values.data());
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(range.last - range.first));
+}
+BENCHMARK(BM_Sweep3RJoint)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 
 double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 

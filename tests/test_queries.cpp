@@ -12,6 +12,7 @@
 #include <numbers>
 #include <vector>
 
+#include "kinerr/circle/angle.hpp"
 #include "kinerr/circle/joint_error_families.hpp"
 #include "kinerr/core/bessel.hpp"
 #include "kinerr/core/errors.hpp"
@@ -176,6 +177,125 @@ TEST(Queries, BaseAndToolFrameGiveTheSameAnswers) {
     EXPECT_NEAR(b.joint[i].probability, t.joint[i].probability, 1e-5);
   EXPECT_LT((b.moments.mean - t.moments.mean).norm(), 1e-8);
   EXPECT_LT((b.moments.covariance - t.moments.covariance).norm(), 1e-8);
+}
+
+/// The joint series of se2/queries.cpp (window half-width delta about theta0, period P) over the
+/// frequencies omega_j = 2 pi j / P, j = 0..psi.size() - 1, from psi_j = the disc sum of
+/// frequency j.
+double joint_series(const std::vector<std::complex<double>>& psi, double period, double delta,
+                    double theta0) {
+  double sum = (2.0 * delta / period) * psi[0].real();
+  for (std::size_t j = 1; j < psi.size(); ++j) {
+    const double omega = 2.0 * pi * static_cast<double>(j) / period;
+    sum += 2.0 *
+           (std::polar(2.0 * std::sin(omega * delta) / (omega * period), -omega * theta0) * psi[j])
+               .real();
+  }
+  return sum;
+}
+
+/// sum_k mu_k column(k) eps J_1(p_k eps) / p_k.
+std::complex<double> disc_of(const RadialQuadrature& q, const Eigen::VectorXcd& column,
+                             double eps) {
+  std::complex<double> sum = 0.0;
+  for (std::size_t k = 0; k < q.size(); ++k)
+    sum += q.weights[k] * column(static_cast<Eigen::Index>(k)) * eps *
+           bessel_j(1, q.nodes[k] * eps) / q.nodes[k];
+  return sum;
+}
+
+TEST(Queries, JointQueriesEqualThePerFrequencyProductsOfTheShiftedFactors) {
+  // The joint queries propagate the unshifted product's row j (base frame, node block by node
+  // block) or its omega-twisted row 0 (tool frame) and read the shift T(-x0) through one Bessel
+  // table shared by every frequency (se2/queries.cpp). References, with T(-x0) in front of the
+  // factor list instead: base frame, the diagonal entries (j, j) of the plan's whole spectrum
+  // (matrix products); tool frame, row 0 twisted by omega over all nodes at once. The same
+  // truncated products in another order of summation (the skipped Bessel orders and row
+  // entries are below 1e-18): 1e-12 leaves room for rounding in ~20 frequencies of sums of at
+  // most 200 node terms of modulus <= 1. Coarse resolutions: the two need not be accurate, only
+  // equal.
+  constexpr double kTol = 1e-12;
+  {
+    const SE2Chain chain = paper_chain(0.05, 3);
+    const SE2SpectrumPlan plan(20, RadialQuadrature::gauss_legendre(40.0, 20, 10));
+    const PoseModel model = base_frame_model(chain);
+    const SE2 nominal = chain.nominal_end_pose();
+    QuerySpec spec;
+    spec.target = SE2(nominal.x() + 0.15, nominal.y() - 0.1, nominal.theta() + 0.04);
+    spec.eps = {0.2, 0.5};
+    spec.delta = {0.05, 0.3};
+    spec.radius_probabilities = {};
+    spec.hdr_probabilities = {};
+    const QueryAnswers a = answer_queries(plan, model, spec);
+    std::vector<SE2FactorPtr> shifted{
+        make_fixed_transform(SE2::translation(-spec.target.x(), -spec.target.y()))};
+    shifted.insert(shifted.end(), model.factors.begin(), model.factors.end());
+    const std::vector<Eigen::MatrixXcd> full = plan.full_spectrum(shifted);
+    const int band = plan.band_limit();
+    ASSERT_EQ(a.joint.size(), 4U);
+    for (const JointAnswer& j : a.joint) {
+      ASSERT_GE(j.frequencies, 8);
+      ASSERT_LE(j.frequencies, band + 1);
+      std::vector<std::complex<double>> psi;
+      for (int f = 0; f < j.frequencies; ++f) {
+        Eigen::VectorXcd column(static_cast<Eigen::Index>(full.size()));
+        for (std::size_t k = 0; k < full.size(); ++k)
+          column(static_cast<Eigen::Index>(k)) = full[k](band + f, band + f);
+        psi.push_back(disc_of(plan.quadrature(), column, j.eps));
+      }
+      EXPECT_NEAR(j.probability, joint_series(psi, j.period, j.delta, spec.target.theta()), kTol)
+          << "eps " << j.eps << ", delta " << j.delta;
+    }
+  }
+  {
+    SE2Chain chain;
+    chain.base = SE2(0.05, 0.0, 0.1);
+    chain.tool = SE2(0.04, 0.01, 0.0);
+    chain.links.push_back({0.6, 0.5, std::make_shared<VonMises>(400.0),
+                           std::make_shared<NormalLengthError>(0.01), nullptr});
+    chain.links.push_back({0.4, 0.9, std::make_shared<UniformBacklash>(0.1), nullptr, nullptr});
+    const SE2SpectrumPlan plan(16, RadialQuadrature::gauss_legendre(40.0, 6, 10));
+    const PoseModel model = tool_frame_model(chain);
+    const SE2 nominal = chain.nominal_end_pose();
+    QuerySpec spec;
+    spec.target = SE2(nominal.x() + 0.01, nominal.y() - 0.02, nominal.theta() + 0.02);
+    spec.eps = {0.03, 0.08};
+    spec.delta = {0.03, 0.1};
+    spec.radius_probabilities = {};
+    spec.hdr_probabilities = {};
+    const QueryAnswers a = answer_queries(plan, model, spec);
+    const Eigen::Vector2d t = model.frame.inverse().act(spec.target.translation());
+    std::vector<SE2FactorPtr> shifted{make_fixed_transform(SE2::translation(-t.x(), -t.y()))};
+    shifted.insert(shifted.end(), model.factors.begin(), model.factors.end());
+    const double theta0 = wrap_angle(spec.target.theta() - model.frame.theta());
+    const int band = plan.band_limit();
+    ASSERT_EQ(a.joint.size(), 4U);
+    std::vector<Eigen::VectorXcd> columns;  // row 0 twisted by omega_f, column 0, per node
+    for (const JointAnswer& j : a.joint) {
+      ASSERT_GE(j.frequencies, 8);
+      ASSERT_EQ(j.period, a.joint[0].period);
+      for (int f = static_cast<int>(columns.size()); f < j.frequencies; ++f) {
+        const double omega = 2.0 * pi * f / j.period;
+        Eigen::MatrixXcd rows =
+            Eigen::MatrixXcd::Zero(static_cast<Eigen::Index>(plan.node_count()), 2 * band + 1);
+        rows.col(band).setOnes();
+        for (auto it = shifted.rbegin(); it != shifted.rend(); ++it) {
+          if (const auto* tw = dynamic_cast<const TwistableFactor*>(it->get())) {
+            tw->apply_right_twisted(plan, 0, rows, omega);
+          } else {  // the shift: a translation, theta = 0, so its twist is the identity
+            ASSERT_TRUE((*it)->deterministic() && (*it)->nominal().theta() == 0.0);
+            (*it)->apply_right(plan, rows);
+          }
+        }
+        columns.push_back(rows.col(band));
+      }
+      std::vector<std::complex<double>> psi;
+      for (int f = 0; f < j.frequencies; ++f)
+        psi.push_back(disc_of(plan.quadrature(), columns[static_cast<std::size_t>(f)], j.eps));
+      EXPECT_NEAR(j.probability, joint_series(psi, j.period, j.delta, theta0), kTol)
+          << "eps " << j.eps << ", delta " << j.delta;
+    }
+  }
 }
 
 TEST(Queries, OscillatoryWeightsIntegrateFastTwistsExactly) {

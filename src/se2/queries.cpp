@@ -39,55 +39,83 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+/// Nodes per block of an untwisted propagate(), as of SE2SpectrumPlan::position_row(): each
+/// block's fixed translations use that block's own Toeplitz band (short at small p) and their
+/// scratch stays in cache.
+constexpr std::size_t kNodeBlock = 32;
+
 /// Row `start` (index m = start) of the product F_K^omega ... F_1^omega at every node: twisted
-/// transforms for twistable factors, e^{i omega theta} for deterministic ones.
+/// transforms for twistable factors, e^{i omega theta} for deterministic ones. Untwisted (the
+/// base frame) block by block of kNodeBlock nodes; twisted (the tool frame) over all nodes at
+/// once, since a twisted factor's set-up (its oscillatory weights for omega) is per call.
 Eigen::MatrixXcd propagate(const SE2SpectrumPlan& plan, const std::vector<SE2FactorPtr>& factors,
                            int start, double omega) {
   const int band = plan.band_limit();
-  Eigen::MatrixXcd rows =
-      Eigen::MatrixXcd::Zero(static_cast<Eigen::Index>(plan.node_count()), plan.dimension());
-  rows.col(start + band).setOnes();
-  for (auto it = factors.rbegin(); it != factors.rend(); ++it) {
-    const SE2Factor& f = **it;
-    if (omega == 0.0) {
-      f.apply_right(plan, rows);
-    } else if (const auto* t = dynamic_cast<const TwistableFactor*>(&f)) {
-      t->apply_right_twisted(plan, 0, rows, omega);
-    } else if (f.deterministic()) {
-      f.apply_right(plan, rows);
-      rows *= std::polar(1.0, omega * f.nominal().theta());
-    } else {
-      throw InvalidInput("queries",
-                         "a twisted transform needs twistable factors (use fourier.frame: tool)");
+  const std::size_t nodes = plan.node_count();
+  const std::size_t block = omega == 0.0 ? kNodeBlock : std::max<std::size_t>(nodes, 1);
+  Eigen::MatrixXcd out(static_cast<Eigen::Index>(nodes), plan.dimension());
+  Eigen::MatrixXcd rows;
+  for (std::size_t first = 0; first < nodes; first += block) {
+    const auto count = static_cast<Eigen::Index>(std::min(block, nodes - first));
+    rows.setZero(count, plan.dimension());
+    rows.col(start + band).setOnes();
+    for (auto it = factors.rbegin(); it != factors.rend(); ++it) {
+      const SE2Factor& f = **it;
+      if (omega == 0.0) {
+        f.apply_right_nodes(plan, first, rows);
+      } else if (const auto* t = dynamic_cast<const TwistableFactor*>(&f)) {
+        t->apply_right_twisted(plan, first, rows, omega);
+      } else if (f.deterministic()) {
+        f.apply_right_nodes(plan, first, rows);
+        rows *= std::polar(1.0, omega * f.nominal().theta());
+      } else {
+        throw InvalidInput("queries",
+                           "a twisted transform needs twistable factors (use fourier.frame: tool)");
+      }
     }
+    out.middleRows(static_cast<Eigen::Index>(first), count) = rows;
   }
-  return rows;
+  return out;
 }
 
-/// Column n of rows F at every node, F = the transform of the fixed translation h = T(-t): the
+/// The Bessel values J_0 .. J_top(p_k r) of the fixed translation h = T(-t), (r, phi) its polar
+/// form, at every node: made once per point and read by every shifted_column() about it (all the
+/// orientation frequencies of the joint queries share one table); not cached in the plan, so
+/// that a query about a new point leaves the shared plan as it was.
+struct ShiftTable {
+  double r = 0.0, phi = 0.0;
+  int top = 0;
+  std::vector<double> bessel;  // [order][node]
+  ShiftTable(const SE2SpectrumPlan& plan, const Eigen::Vector2d& t, int max_order)
+      : top(max_order) {
+    if (!(t.norm() > 0.0)) return;
+    const SE2 h = SE2::translation(-t.x(), -t.y());
+    r = h.r(), phi = h.phi();
+    std::vector<double> arguments(plan.quadrature().nodes);
+    for (double& x : arguments) x *= r;
+    bessel.resize(static_cast<std::size_t>(top + 1) * arguments.size());
+    bessel_j_order_major(top, arguments, bessel);
+  }
+  bool zero() const { return bessel.empty(); }
+};
+
+/// Column n of rows F at every node, F = the transform of the shift's translation h = T(-t): the
 /// product of a factor list with T(-t) in front (its position is x - t), whose last (base)
 /// factor it is, from the unshifted product's rows alone. entry(m, n) of F is
-/// (-i)^(m-n) e^{-i (m-n) phi} J_{m-n}(p r), (r, phi) the polar form of h (eq. 4, as the plan's
-/// fixed transforms compute it); the Bessel values of this one length are made here, not cached
-/// in the plan, so that a query about a new point leaves the shared plan as it was.
+/// (-i)^(m-n) e^{-i (m-n) phi} J_{m-n}(p r) (eq. 4, as the plan's fixed transforms compute it).
+/// The table must hold the orders up to M + |n|.
 Eigen::VectorXcd shifted_column(const SE2SpectrumPlan& plan, const Eigen::MatrixXcd& rows,
-                                const Eigen::Vector2d& t, int n) {
+                                const ShiftTable& shift, int n) {
   const int band = plan.band_limit();
-  if (!(t.norm() > 0.0)) return rows.col(n + band);
-  const SE2 h = SE2::translation(-t.x(), -t.y());
-  const double r = h.r(), phi = h.phi();
+  if (shift.zero()) return rows.col(n + band);
+  if (band + std::abs(n) > shift.top) throw std::logic_error("shifted_column: table too short");
   const auto nodes = static_cast<std::size_t>(rows.rows());
-  const int top = band + std::abs(n);  // the largest |m - n|
-  std::vector<double> arguments(plan.quadrature().nodes);
-  for (double& x : arguments) x *= r;
-  std::vector<double> bessel(static_cast<std::size_t>(top + 1) * nodes);  // [order][node]
-  bessel_j_order_major(top, arguments, bessel);
   Eigen::VectorXcd out = Eigen::VectorXcd::Zero(static_cast<Eigen::Index>(nodes));
   for (int m = -band; m <= band; ++m) {
     const int d = m - n;
     const cd phase =
-        (d < 0 && (-d) % 2 ? -1.0 : 1.0) * detail::i_power(-d) * std::polar(1.0, -d * phi);
-    const double* j = bessel.data() + static_cast<std::size_t>(std::abs(d)) * nodes;
+        (d < 0 && (-d) % 2 ? -1.0 : 1.0) * detail::i_power(-d) * std::polar(1.0, -d * shift.phi);
+    const double* j = shift.bessel.data() + static_cast<std::size_t>(std::abs(d)) * nodes;
     const cd* v = rows.col(m + band).data();
     for (std::size_t k = 0; k < nodes; ++k)
       out(static_cast<Eigen::Index>(k)) += v[k] * (phase * j[k]);
@@ -276,7 +304,8 @@ void QuerySpec::validate() const {
 std::vector<double> disc_probabilities(const SE2SpectrumPlan& plan, const PoseModel& model,
                                        const Eigen::Vector2d& target, std::span<const double> eps) {
   const Eigen::Vector2d t = model.frame.inverse().act(target);
-  const DiscSeries disc(plan, shifted_column(plan, plan.position_row(model.factors), t, 0));
+  const DiscSeries disc(plan, shifted_column(plan, plan.position_row(model.factors),
+                                             ShiftTable(plan, t, plan.band_limit()), 0));
   std::vector<double> out;
   for (double e : eps) out.push_back(disc(e));
   return out;
@@ -295,7 +324,8 @@ QueryAnswers answer_queries(const SE2SpectrumPlan& plan, const PoseModel& model,
   const auto& quad = plan.quadrature();
   // One product of the factors; every shifted question reads it through shifted_column().
   const Eigen::MatrixXcd origin_row = plan.position_row(model.factors);
-  const DiscSeries about_target(plan, shifted_column(plan, origin_row, t, 0));
+  const DiscSeries about_target(plan,
+                                shifted_column(plan, origin_row, ShiftTable(plan, t, band), 0));
   const double reach = t.norm() + model.support_radius;
 
   for (double e : spec.eps) a.disc.push_back({e, about_target(e)});
@@ -377,7 +407,9 @@ QueryAnswers answer_queries(const SE2SpectrumPlan& plan, const PoseModel& model,
     const std::size_t pairs = spec.eps.size() * spec.delta.size();
     std::vector<double> sums(pairs, 0.0), last(pairs, 0.0);
     std::vector<int> quiet(pairs, 0);
-    // Psi_e(omega_j) for every eps from one propagation per frequency.
+    // Psi_e(omega_j) for every eps from one propagation per frequency; one Bessel table of the
+    // shift for all of them (column j of the base frame's row j reads orders up to M + j).
+    const ShiftTable joint_shift(plan, t, model.tool_frame ? band : 2 * band);
     auto psi = [&](int j) {
       const double omega = j * step;
       // Row 0 twisted by omega (tool frame), or row j (base frame), of the unshifted product;
@@ -386,7 +418,7 @@ QueryAnswers answer_queries(const SE2SpectrumPlan& plan, const PoseModel& model,
       const Eigen::VectorXcd column = shifted_column(
           plan,
           j == 0 ? origin_row : propagate(plan, model.factors, n, model.tool_frame ? omega : 0.0),
-          t, n);
+          joint_shift, n);
       std::vector<cd> values;
       for (double e : spec.eps) values.push_back(disc_sum(plan, column, e));
       return values;
@@ -442,7 +474,8 @@ QueryAnswers answer_queries(const SE2SpectrumPlan& plan, const PoseModel& model,
   // Highest-density regions on a grid about the mean (local frame).
   if (!spec.hdr_probabilities.empty()) {
     const Eigen::Vector2d centre = inverse.act(a.moments.mean);
-    const DiscSeries about_mean(plan, shifted_column(plan, origin_row, centre, 0));
+    const DiscSeries about_mean(
+        plan, shifted_column(plan, origin_row, ShiftTable(plan, centre, band), 0));
     const double limit = centre.norm() + model.support_radius;
     // The grid holds the largest region asked for with room to spare: the disc about the mean
     // holding 1 - (1 - q_max)/10 of the probability (a highest-density region of probability q
