@@ -320,8 +320,8 @@ class Estimator {
   /// 0.9999 extent and the grid's half-width, 2 Bessel values per node each; on the
   /// highest-density grid one radial table and 2 x 2 Gauss points per cell, then the cells'
   /// sort. Joint queries: one row per orientation frequency (j = 1..M in the base frame; in the
-  /// tool frame until the terms fade, kToolFrequencies assumed, at most max_frequencies), with
-  /// its shift column of up to 2M + 1 orders.
+  /// tool frame until the terms fade, kToolFrequencies assumed, at most max_frequencies), each
+  /// read through its shift column, all from one Bessel table of 2M + 1 orders.
   void queries(int band, double nodes, double row_madds, double p_max, double reach) {
     constexpr double kRadiusEvaluations = 80.0, kToolFrequencies = 512.0;
     const QuerySpec& q = *config_.queries;
@@ -354,13 +354,14 @@ class Estimator {
           config_.fourier_spec.frame == "tool"
               ? std::min(kToolFrequencies, static_cast<double>(q.max_frequencies))
               : static_cast<double>(band);
-      const double joint_column = nodes * (d * k_.bessel_value + d * k_.synthesis_madd);
+      const double shift_table = nodes * d * k_.bessel_value;  // once, for every frequency
+      const double joint_column = nodes * d * k_.synthesis_madd;
       const double joint_discs = static_cast<double>(q.eps.size()) * 2.0 * nodes * k_.bessel_value;
       add("fourier_queries", "queries.delta",
           "joint queries: " + count_text(frequencies) + " twisted spectrum rows (M = " +
               std::to_string(band) + ", " + count_text(nodes) + " p nodes)",
-          2.0 * nodes * d * kComplexBytes, false,
-          frequencies * (row_seconds + parallel(joint_column + joint_discs)));
+          2.0 * nodes * d * kComplexBytes + nodes * d * kDoubleBytes, false,
+          shift_table + frequencies * (row_seconds + parallel(joint_column + joint_discs)));
     }
   }
 
