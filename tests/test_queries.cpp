@@ -5,16 +5,20 @@
 // frame); every query against a seeded Monte Carlo run with tolerances from its standard errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <memory>
 #include <numbers>
 #include <vector>
 
+#include "kinerr/circle/angle.hpp"
 #include "kinerr/circle/joint_error_families.hpp"
+#include "kinerr/core/bessel.hpp"
 #include "kinerr/core/errors.hpp"
 #include "kinerr/se2/chain.hpp"
 #include "kinerr/se2/factorize.hpp"
+#include "kinerr/se2/factors.hpp"
 #include "kinerr/se2/link_error.hpp"
 #include "kinerr/se2/queries.hpp"
 #include "kinerr/se2/synthesis.hpp"
@@ -54,6 +58,56 @@ TEST(Queries, DiscFormulaEqualsTheDensityIntegratedOverTheDisc) {
     }
     const double closed = disc_probabilities(plan, model, x0, std::vector<double>{eps})[0];
     EXPECT_NEAR(closed, integral, 1e-9) << "eps " << eps;
+  }
+}
+
+TEST(Queries, ShiftedQuestionsEqualTheProductWithTheTranslationInFront) {
+  // The queries read a shift T(-x0) from the unshifted product (se2/queries.cpp, shifted_column);
+  // the reference is the plan's own product of the factor list with the fixed transform T(-x0)
+  // in front, summed here with bessel_j(). Both are the same truncated product in another order
+  // of summation: 1e-13 leaves room for rounding in sums of ~800 terms of modulus <= 1.
+  const SE2Chain chain = paper_chain(0.1, 3);
+  const SE2SpectrumPlan plan(40, RadialQuadrature::gauss_legendre(60.0, 40, 10));
+  const PoseModel model = base_frame_model(chain);
+  for (const Eigen::Vector2d x0 : {Eigen::Vector2d(1.2, 1.7), Eigen::Vector2d(-0.4, 2.9)}) {
+    std::vector<SE2FactorPtr> shifted{make_fixed_transform(SE2::translation(-x0.x(), -x0.y()))};
+    shifted.insert(shifted.end(), model.factors.begin(), model.factors.end());
+    const Eigen::MatrixXcd row = plan.position_row(shifted);
+    const auto& q = plan.quadrature();
+    for (double eps : {0.1, 0.3, 0.6}) {
+      double reference = 0.0;
+      for (std::size_t k = 0; k < q.size(); ++k)
+        reference += q.weights[k] * row(static_cast<Eigen::Index>(k), 40).real() * eps *
+                     bessel_j(1, q.nodes[k] * eps) / q.nodes[k];
+      EXPECT_NEAR(disc_probabilities(plan, model, x0, std::vector<double>{eps})[0], reference,
+                  1e-13)
+          << "eps " << eps;
+    }
+  }
+}
+
+TEST(Queries, RadiusIsTheFirstCrossingOfItsProbability) {
+  // The radius search (bracketing scans, then Newton on P(r) - q): P at the radius is q to
+  // ~1e-14 (rounding in P), and P stays below q on 400 radii short of it (the first crossing).
+  const SE2Chain chain = paper_chain(0.1, 3);
+  const SE2SpectrumPlan plan(40, RadialQuadrature::gauss_legendre(60.0, 40, 10));
+  const PoseModel model = base_frame_model(chain);
+  QuerySpec spec;
+  spec.target = chain.nominal_end_pose();
+  spec.eps = {};
+  spec.radius_probabilities = {0.05, 0.5, 0.9, 0.99, 0.9999};
+  spec.hdr_probabilities = {};
+  spec.moments = false;
+  const QueryAnswers a = answer_queries(plan, model, spec);
+  ASSERT_EQ(a.radii.size(), spec.radius_probabilities.size());
+  const Eigen::Vector2d x0 = spec.target.translation();
+  for (const auto& r : a.radii) {
+    std::vector<double> below;
+    for (int i = 1; i <= 400; ++i) below.push_back(r.radius * i / 400.0 * (1.0 - 1e-9));
+    const double at = disc_probabilities(plan, model, x0, std::vector<double>{r.radius})[0];
+    EXPECT_NEAR(at, r.probability, 1e-12) << "q " << r.probability;
+    const std::vector<double> p = disc_probabilities(plan, model, x0, below);
+    EXPECT_LT(*std::max_element(p.begin(), p.end()), r.probability) << "q " << r.probability;
   }
 }
 
@@ -123,6 +177,125 @@ TEST(Queries, BaseAndToolFrameGiveTheSameAnswers) {
     EXPECT_NEAR(b.joint[i].probability, t.joint[i].probability, 1e-5);
   EXPECT_LT((b.moments.mean - t.moments.mean).norm(), 1e-8);
   EXPECT_LT((b.moments.covariance - t.moments.covariance).norm(), 1e-8);
+}
+
+/// The joint series of se2/queries.cpp (window half-width delta about theta0, period P) over the
+/// frequencies omega_j = 2 pi j / P, j = 0..psi.size() - 1, from psi_j = the disc sum of
+/// frequency j.
+double joint_series(const std::vector<std::complex<double>>& psi, double period, double delta,
+                    double theta0) {
+  double sum = (2.0 * delta / period) * psi[0].real();
+  for (std::size_t j = 1; j < psi.size(); ++j) {
+    const double omega = 2.0 * pi * static_cast<double>(j) / period;
+    sum += 2.0 *
+           (std::polar(2.0 * std::sin(omega * delta) / (omega * period), -omega * theta0) * psi[j])
+               .real();
+  }
+  return sum;
+}
+
+/// sum_k mu_k column(k) eps J_1(p_k eps) / p_k.
+std::complex<double> disc_of(const RadialQuadrature& q, const Eigen::VectorXcd& column,
+                             double eps) {
+  std::complex<double> sum = 0.0;
+  for (std::size_t k = 0; k < q.size(); ++k)
+    sum += q.weights[k] * column(static_cast<Eigen::Index>(k)) * eps *
+           bessel_j(1, q.nodes[k] * eps) / q.nodes[k];
+  return sum;
+}
+
+TEST(Queries, JointQueriesEqualThePerFrequencyProductsOfTheShiftedFactors) {
+  // The joint queries propagate the unshifted product's row j (base frame, node block by node
+  // block) or its omega-twisted row 0 (tool frame) and read the shift T(-x0) through one Bessel
+  // table shared by every frequency (se2/queries.cpp). References, with T(-x0) in front of the
+  // factor list instead: base frame, the diagonal entries (j, j) of the plan's whole spectrum
+  // (matrix products); tool frame, row 0 twisted by omega over all nodes at once. The same
+  // truncated products in another order of summation (the skipped Bessel orders and row
+  // entries are below 1e-18): 1e-12 leaves room for rounding in ~20 frequencies of sums of at
+  // most 200 node terms of modulus <= 1. Coarse resolutions: the two need not be accurate, only
+  // equal.
+  constexpr double kTol = 1e-12;
+  {
+    const SE2Chain chain = paper_chain(0.05, 3);
+    const SE2SpectrumPlan plan(20, RadialQuadrature::gauss_legendre(40.0, 20, 10));
+    const PoseModel model = base_frame_model(chain);
+    const SE2 nominal = chain.nominal_end_pose();
+    QuerySpec spec;
+    spec.target = SE2(nominal.x() + 0.15, nominal.y() - 0.1, nominal.theta() + 0.04);
+    spec.eps = {0.2, 0.5};
+    spec.delta = {0.05, 0.3};
+    spec.radius_probabilities = {};
+    spec.hdr_probabilities = {};
+    const QueryAnswers a = answer_queries(plan, model, spec);
+    std::vector<SE2FactorPtr> shifted{
+        make_fixed_transform(SE2::translation(-spec.target.x(), -spec.target.y()))};
+    shifted.insert(shifted.end(), model.factors.begin(), model.factors.end());
+    const std::vector<Eigen::MatrixXcd> full = plan.full_spectrum(shifted);
+    const int band = plan.band_limit();
+    ASSERT_EQ(a.joint.size(), 4U);
+    for (const JointAnswer& j : a.joint) {
+      ASSERT_GE(j.frequencies, 8);
+      ASSERT_LE(j.frequencies, band + 1);
+      std::vector<std::complex<double>> psi;
+      for (int f = 0; f < j.frequencies; ++f) {
+        Eigen::VectorXcd column(static_cast<Eigen::Index>(full.size()));
+        for (std::size_t k = 0; k < full.size(); ++k)
+          column(static_cast<Eigen::Index>(k)) = full[k](band + f, band + f);
+        psi.push_back(disc_of(plan.quadrature(), column, j.eps));
+      }
+      EXPECT_NEAR(j.probability, joint_series(psi, j.period, j.delta, spec.target.theta()), kTol)
+          << "eps " << j.eps << ", delta " << j.delta;
+    }
+  }
+  {
+    SE2Chain chain;
+    chain.base = SE2(0.05, 0.0, 0.1);
+    chain.tool = SE2(0.04, 0.01, 0.0);
+    chain.links.push_back({0.6, 0.5, std::make_shared<VonMises>(400.0),
+                           std::make_shared<NormalLengthError>(0.01), nullptr});
+    chain.links.push_back({0.4, 0.9, std::make_shared<UniformBacklash>(0.1), nullptr, nullptr});
+    const SE2SpectrumPlan plan(16, RadialQuadrature::gauss_legendre(40.0, 6, 10));
+    const PoseModel model = tool_frame_model(chain);
+    const SE2 nominal = chain.nominal_end_pose();
+    QuerySpec spec;
+    spec.target = SE2(nominal.x() + 0.01, nominal.y() - 0.02, nominal.theta() + 0.02);
+    spec.eps = {0.03, 0.08};
+    spec.delta = {0.03, 0.1};
+    spec.radius_probabilities = {};
+    spec.hdr_probabilities = {};
+    const QueryAnswers a = answer_queries(plan, model, spec);
+    const Eigen::Vector2d t = model.frame.inverse().act(spec.target.translation());
+    std::vector<SE2FactorPtr> shifted{make_fixed_transform(SE2::translation(-t.x(), -t.y()))};
+    shifted.insert(shifted.end(), model.factors.begin(), model.factors.end());
+    const double theta0 = wrap_angle(spec.target.theta() - model.frame.theta());
+    const int band = plan.band_limit();
+    ASSERT_EQ(a.joint.size(), 4U);
+    std::vector<Eigen::VectorXcd> columns;  // row 0 twisted by omega_f, column 0, per node
+    for (const JointAnswer& j : a.joint) {
+      ASSERT_GE(j.frequencies, 8);
+      ASSERT_EQ(j.period, a.joint[0].period);
+      for (int f = static_cast<int>(columns.size()); f < j.frequencies; ++f) {
+        const double omega = 2.0 * pi * f / j.period;
+        Eigen::MatrixXcd rows =
+            Eigen::MatrixXcd::Zero(static_cast<Eigen::Index>(plan.node_count()), 2 * band + 1);
+        rows.col(band).setOnes();
+        for (auto it = shifted.rbegin(); it != shifted.rend(); ++it) {
+          if (const auto* tw = dynamic_cast<const TwistableFactor*>(it->get())) {
+            tw->apply_right_twisted(plan, 0, rows, omega);
+          } else {  // the shift: a translation, theta = 0, so its twist is the identity
+            ASSERT_TRUE((*it)->deterministic() && (*it)->nominal().theta() == 0.0);
+            (*it)->apply_right(plan, rows);
+          }
+        }
+        columns.push_back(rows.col(band));
+      }
+      std::vector<std::complex<double>> psi;
+      for (int f = 0; f < j.frequencies; ++f)
+        psi.push_back(disc_of(plan.quadrature(), columns[static_cast<std::size_t>(f)], j.eps));
+      EXPECT_NEAR(j.probability, joint_series(psi, j.period, j.delta, theta0), kTol)
+          << "eps " << j.eps << ", delta " << j.delta;
+    }
+  }
 }
 
 TEST(Queries, OscillatoryWeightsIntegrateFastTwistsExactly) {

@@ -12,6 +12,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "core/i_power.hpp"
 #include "core/parallel_for.hpp"
 #include "kinerr/core/bessel.hpp"
 #include "kinerr/core/errors.hpp"
@@ -38,89 +39,177 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-/// J_1(x)/x, J_2(x)/x, J_3(x)/x with their limits at x = 0.
-struct BesselRatios {
-  double j1, j2, j3, j0;
-};
-BesselRatios bessel_ratios(double x) {
-  if (x == 0.0) return {0.5, 0.0, 0.0, 1.0};
-  double j[4];
-  bessel_j_orders(3, x, std::span<double>(j, 4));
-  return {j[1] / x, j[2] / x, j[3] / x, j[0]};
-}
-
-/// The factor list with a fixed translation T(-t) in front: its product's position is x - t.
-std::vector<SE2FactorPtr> shifted(const std::vector<SE2FactorPtr>& factors,
-                                  const Eigen::Vector2d& t) {
-  std::vector<SE2FactorPtr> out;
-  if (t.norm() > 0.0) out.push_back(make_fixed_transform(SE2::translation(-t.x(), -t.y())));
-  out.insert(out.end(), factors.begin(), factors.end());
-  return out;
-}
+/// Nodes per block of an untwisted propagate(), as of SE2SpectrumPlan::position_row(): each
+/// block's fixed translations use that block's own Toeplitz band (short at small p) and their
+/// scratch stays in cache.
+constexpr std::size_t kNodeBlock = 32;
 
 /// Row `start` (index m = start) of the product F_K^omega ... F_1^omega at every node: twisted
-/// transforms for twistable factors, e^{i omega theta} for deterministic ones.
+/// transforms for twistable factors, e^{i omega theta} for deterministic ones. Untwisted (the
+/// base frame) block by block of kNodeBlock nodes; twisted (the tool frame) over all nodes at
+/// once, since a twisted factor's set-up (its oscillatory weights for omega) is per call.
 Eigen::MatrixXcd propagate(const SE2SpectrumPlan& plan, const std::vector<SE2FactorPtr>& factors,
                            int start, double omega) {
   const int band = plan.band_limit();
-  Eigen::MatrixXcd rows =
-      Eigen::MatrixXcd::Zero(static_cast<Eigen::Index>(plan.node_count()), plan.dimension());
-  rows.col(start + band).setOnes();
-  for (auto it = factors.rbegin(); it != factors.rend(); ++it) {
-    const SE2Factor& f = **it;
-    if (omega == 0.0) {
-      f.apply_right(plan, rows);
-    } else if (const auto* t = dynamic_cast<const TwistableFactor*>(&f)) {
-      t->apply_right_twisted(plan, 0, rows, omega);
-    } else if (f.deterministic()) {
-      f.apply_right(plan, rows);
-      rows *= std::polar(1.0, omega * f.nominal().theta());
-    } else {
-      throw InvalidInput("queries",
-                         "a twisted transform needs twistable factors (use fourier.frame: tool)");
+  const std::size_t nodes = plan.node_count();
+  const std::size_t block = omega == 0.0 ? kNodeBlock : std::max<std::size_t>(nodes, 1);
+  Eigen::MatrixXcd out(static_cast<Eigen::Index>(nodes), plan.dimension());
+  Eigen::MatrixXcd rows;
+  for (std::size_t first = 0; first < nodes; first += block) {
+    const auto count = static_cast<Eigen::Index>(std::min(block, nodes - first));
+    rows.setZero(count, plan.dimension());
+    rows.col(start + band).setOnes();
+    for (auto it = factors.rbegin(); it != factors.rend(); ++it) {
+      const SE2Factor& f = **it;
+      if (omega == 0.0) {
+        f.apply_right_nodes(plan, first, rows);
+      } else if (const auto* t = dynamic_cast<const TwistableFactor*>(&f)) {
+        t->apply_right_twisted(plan, first, rows, omega);
+      } else if (f.deterministic()) {
+        f.apply_right_nodes(plan, first, rows);
+        rows *= std::polar(1.0, omega * f.nominal().theta());
+      } else {
+        throw InvalidInput("queries",
+                           "a twisted transform needs twistable factors (use fourier.frame: tool)");
+      }
     }
+    out.middleRows(static_cast<Eigen::Index>(first), count) = rows;
   }
-  return rows;
+  return out;
 }
 
-/// sum_k mu_k column(k) eps J_1(p_k eps)/p_k.
+/// The Bessel values J_0 .. J_top(p_k r) of the fixed translation h = T(-t), (r, phi) its polar
+/// form, at every node: made once per point and read by every shifted_column() about it (all the
+/// orientation frequencies of the joint queries share one table); not cached in the plan, so
+/// that a query about a new point leaves the shared plan as it was.
+struct ShiftTable {
+  double r = 0.0, phi = 0.0;
+  int top = 0;
+  std::vector<double> bessel;  // [order][node]
+  ShiftTable(const SE2SpectrumPlan& plan, const Eigen::Vector2d& t, int max_order)
+      : top(max_order) {
+    if (!(t.norm() > 0.0)) return;
+    const SE2 h = SE2::translation(-t.x(), -t.y());
+    r = h.r(), phi = h.phi();
+    std::vector<double> arguments(plan.quadrature().nodes);
+    for (double& x : arguments) x *= r;
+    bessel.resize(static_cast<std::size_t>(top + 1) * arguments.size());
+    bessel_j_order_major(top, arguments, bessel);
+  }
+  bool zero() const { return bessel.empty(); }
+};
+
+/// Column n of rows F at every node, F = the transform of the shift's translation h = T(-t): the
+/// product of a factor list with T(-t) in front (its position is x - t), whose last (base)
+/// factor it is, from the unshifted product's rows alone. entry(m, n) of F is
+/// (-i)^(m-n) e^{-i (m-n) phi} J_{m-n}(p r) (eq. 4, as the plan's fixed transforms compute it).
+/// The table must hold the orders up to M + |n|.
+Eigen::VectorXcd shifted_column(const SE2SpectrumPlan& plan, const Eigen::MatrixXcd& rows,
+                                const ShiftTable& shift, int n) {
+  const int band = plan.band_limit();
+  if (shift.zero()) return rows.col(n + band);
+  if (band + std::abs(n) > shift.top) throw std::logic_error("shifted_column: table too short");
+  const auto nodes = static_cast<std::size_t>(rows.rows());
+  Eigen::VectorXcd out = Eigen::VectorXcd::Zero(static_cast<Eigen::Index>(nodes));
+  for (int m = -band; m <= band; ++m) {
+    const int d = m - n;
+    const cd phase =
+        (d < 0 && (-d) % 2 ? -1.0 : 1.0) * detail::i_power(-d) * std::polar(1.0, -d * shift.phi);
+    const double* j = shift.bessel.data() + static_cast<std::size_t>(std::abs(d)) * nodes;
+    const cd* v = rows.col(m + band).data();
+    for (std::size_t k = 0; k < nodes; ++k)
+      out(static_cast<Eigen::Index>(k)) += v[k] * (phase * j[k]);
+  }
+  return out;
+}
+
+/// J_0(p_k r) and J_1(p_k r) at every node (one vectorised table, bessel_j_order_major()).
+struct NodeBessel {
+  std::vector<double> values;  // J_0 at [k], J_1 at [nodes + k]
+  NodeBessel(const RadialQuadrature& q, double r) : values(2 * q.size()) {
+    std::vector<double> arguments(q.nodes);
+    for (double& x : arguments) x *= r;
+    bessel_j_order_major(1, arguments, values);
+  }
+};
+
+/// sum_k mu_k column(k) eps J_1(p_k eps)/p_k (eps^2 / 2 at a node p = 0).
 cd disc_sum(const SE2SpectrumPlan& plan, const Eigen::VectorXcd& column, double eps) {
   const auto& q = plan.quadrature();
+  const NodeBessel b(q, eps);
+  const double* j1 = b.values.data() + q.size();
   cd sum = 0.0;
-  for (std::size_t k = 0; k < q.size(); ++k)
-    sum += q.weights[k] * column(static_cast<Eigen::Index>(k)) *
-           (eps * eps * bessel_ratios(q.nodes[k] * eps).j1);
+  for (std::size_t k = 0; k < q.size(); ++k) {
+    const double kernel = q.nodes[k] > 0.0 ? eps * j1[k] / q.nodes[k] : 0.5 * eps * eps;
+    sum += q.weights[k] * column(static_cast<Eigen::Index>(k)) * kernel;
+  }
   return sum;
 }
 
-double disc_from_row(const SE2SpectrumPlan& plan, const Eigen::MatrixXcd& row, double eps) {
-  return disc_sum(plan, row.col(plan.band_limit()), eps).real();
-}
+/// The disc probability about a row's origin as a function of the radius,
+///   P(r) = sum_k a_k r J_1(p_k r)/p_k,  a_k = mu_k Re column_k,
+/// and its derivative P'(r) = sum_k a_k r J_0(p_k r) (d/dr [r J_1(p r)/p] = r J_0(p r)): the
+/// probability density of |x - x0| at r.
+class DiscSeries {
+ public:
+  DiscSeries(const SE2SpectrumPlan& plan, const Eigen::VectorXcd& column) : q_(plan.quadrature()) {
+    a_.resize(q_.size());
+    for (std::size_t k = 0; k < q_.size(); ++k)
+      a_[k] = q_.weights[k] * column(static_cast<Eigen::Index>(k)).real();
+  }
+  double operator()(double r) const { return evaluate(r, false).first; }
+  /// (P(r), P'(r)).
+  std::pair<double, double> with_derivative(double r) const { return evaluate(r, true); }
 
-/// The radius about the row's origin holding probability q: the first crossing of q on a scan of
-/// [0, r_max] in 1000 steps, refined by bisection (the scan keeps the search away from radii the
-/// p-grid no longer represents, where the computed probability need not be monotone); r_max if
-/// the probability never reaches q.
-double radius_for(const SE2SpectrumPlan& plan, const Eigen::MatrixXcd& row, double q,
-                  double r_max) {
-  constexpr int kScan = 1000;
-  double lo = 0.0, hi = r_max;
+ private:
+  std::pair<double, double> evaluate(double r, bool derivative) const {
+    const NodeBessel b(q_, r);
+    const std::size_t n = q_.size();
+    double p = 0.0, dp = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      p += a_[k] * (q_.nodes[k] > 0.0 ? r * b.values[n + k] / q_.nodes[k] : 0.5 * r * r);
+      if (derivative) dp += a_[k] * r * b.values[k];
+    }
+    return {p, dp};
+  }
+  const RadialQuadrature& q_;
+  std::vector<double> a_;
+};
+
+/// The radius about the series' origin holding probability q, or r_max if the probability never
+/// reaches it: the first of the radii r_max k / 64 (k = 1..64) at or above q brackets it (the
+/// scan keeps the search away from radii the p-grid no longer represents, where the computed
+/// probability need not be monotone), then Newton's method on P(r) - q inside the bracket, with
+/// P' the density of |x - x0|, bisecting whenever a step would leave it, to a step below
+/// 1e-15 r_max. Where P is monotone (every radius the p-grid resolves) the crossing in the
+/// bracket is the only one.
+double radius_for(const DiscSeries& disc, double q, double r_max) {
+  constexpr int kSteps = 64;
+  double lo = 0.0, hi = r_max, p_lo = 0.0, p_hi = 0.0;
   bool found = false;
-  for (int k = 1; k <= kScan && !found; ++k) {
-    const double r = r_max * k / kScan;
-    if (disc_from_row(plan, row, r) >= q) {
-      hi = r;
+  for (int k = 1; k <= kSteps && !found; ++k) {
+    const double r = k < kSteps ? r_max * k / kSteps : r_max;
+    const double p = disc(r);
+    if (p >= q) {
+      hi = r, p_hi = p;
       found = true;
     } else {
-      lo = r;
+      lo = r, p_lo = p;
     }
   }
   if (!found) return r_max;
-  for (int i = 0; i < 200 && hi - lo > 1e-15 * r_max; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (disc_from_row(plan, row, mid) < q ? lo : hi) = mid;
+  // Start from the chord's crossing.
+  double r = p_hi > p_lo ? lo + (hi - lo) * (q - p_lo) / (p_hi - p_lo) : 0.5 * (lo + hi);
+  for (int i = 0; i < 200; ++i) {
+    const auto [p, dp] = disc.with_derivative(r);
+    (p < q ? lo : hi) = r;
+    double next = r - (p - q) / dp;
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    const bool converged = std::abs(next - r) <= 1e-15 * r_max || hi - lo <= 1e-15 * r_max;
+    r = next;
+    if (converged) break;
   }
-  return 0.5 * (lo + hi);
+  return r;
 }
 
 /// A bound on the real angle |theta| of a tool-frame product: the sum of the factors' bounds, or,
@@ -215,9 +304,10 @@ void QuerySpec::validate() const {
 std::vector<double> disc_probabilities(const SE2SpectrumPlan& plan, const PoseModel& model,
                                        const Eigen::Vector2d& target, std::span<const double> eps) {
   const Eigen::Vector2d t = model.frame.inverse().act(target);
-  const Eigen::MatrixXcd row = plan.position_row(shifted(model.factors, t));
+  const DiscSeries disc(plan, shifted_column(plan, plan.position_row(model.factors),
+                                             ShiftTable(plan, t, plan.band_limit()), 0));
   std::vector<double> out;
-  for (double e : eps) out.push_back(disc_from_row(plan, row, e));
+  for (double e : eps) out.push_back(disc(e));
   return out;
 }
 
@@ -232,13 +322,15 @@ QueryAnswers answer_queries(const SE2SpectrumPlan& plan, const PoseModel& model,
   a.target_local = t;
   const int band = plan.band_limit();
   const auto& quad = plan.quadrature();
-  const std::vector<SE2FactorPtr> around_target = shifted(model.factors, t);
-  const Eigen::MatrixXcd row = plan.position_row(around_target);
+  // One product of the factors; every shifted question reads it through shifted_column().
+  const Eigen::MatrixXcd origin_row = plan.position_row(model.factors);
+  const DiscSeries about_target(plan,
+                                shifted_column(plan, origin_row, ShiftTable(plan, t, band), 0));
   const double reach = t.norm() + model.support_radius;
 
-  for (double e : spec.eps) a.disc.push_back({e, disc_from_row(plan, row, e)});
+  for (double e : spec.eps) a.disc.push_back({e, about_target(e)});
   for (double q : spec.radius_probabilities)
-    a.radii.push_back({q, radius_for(plan, row, q, reach)});
+    a.radii.push_back({q, radius_for(about_target, q, reach)});
 
   // The disc integrals oscillate in p at up to eps + |x - x0|: warn when that exceeds what the
   // p-grid integrates (~ 0.6 pi / largest node gap, i.e. ~1.2 order / panel width), with |x|
@@ -251,8 +343,11 @@ QueryAnswers answer_queries(const SE2SpectrumPlan& plan, const PoseModel& model,
           : 0.6 * representable_radius(quad);
   const double eps_max =
       spec.eps.empty() ? 0.0 : *std::max_element(spec.eps.begin(), spec.eps.end());
+  // The extent is at most the support radius: no search where even that stays resolved.
   const double extent =
-      radius_for(plan, plan.position_row(model.factors), 1.0 - 1e-4, model.support_radius);
+      t.norm() + model.support_radius + eps_max > resolved
+          ? radius_for(DiscSeries(plan, origin_row.col(band)), 1.0 - 1e-4, model.support_radius)
+          : 0.0;
   if (t.norm() + extent + eps_max > resolved)
     a.warnings.push_back("the p-grid integrates distances up to ~" + std::to_string(resolved) +
                          " but the queries reach " + std::to_string(t.norm() + extent + eps_max) +
@@ -312,12 +407,18 @@ QueryAnswers answer_queries(const SE2SpectrumPlan& plan, const PoseModel& model,
     const std::size_t pairs = spec.eps.size() * spec.delta.size();
     std::vector<double> sums(pairs, 0.0), last(pairs, 0.0);
     std::vector<int> quiet(pairs, 0);
-    // Psi_e(omega_j) for every eps from one propagation per frequency.
+    // Psi_e(omega_j) for every eps from one propagation per frequency; one Bessel table of the
+    // shift for all of them (column j of the base frame's row j reads orders up to M + j).
+    const ShiftTable joint_shift(plan, t, model.tool_frame ? band : 2 * band);
     auto psi = [&](int j) {
       const double omega = j * step;
-      Eigen::MatrixXcd r = model.tool_frame || j == 0 ? propagate(plan, around_target, 0, omega)
-                                                      : propagate(plan, around_target, j, 0.0);
-      const Eigen::VectorXcd column = r.col(model.tool_frame || j == 0 ? band : band + j);
+      // Row 0 twisted by omega (tool frame), or row j (base frame), of the unshifted product;
+      // the shift T(-t) is its last factor, a translation (not twisted: theta = 0).
+      const int n = model.tool_frame || j == 0 ? 0 : j;
+      const Eigen::VectorXcd column = shifted_column(
+          plan,
+          j == 0 ? origin_row : propagate(plan, model.factors, n, model.tool_frame ? omega : 0.0),
+          joint_shift, n);
       std::vector<cd> values;
       for (double e : spec.eps) values.push_back(disc_sum(plan, column, e));
       return values;
@@ -373,8 +474,8 @@ QueryAnswers answer_queries(const SE2SpectrumPlan& plan, const PoseModel& model,
   // Highest-density regions on a grid about the mean (local frame).
   if (!spec.hdr_probabilities.empty()) {
     const Eigen::Vector2d centre = inverse.act(a.moments.mean);
-    const auto about_mean = shifted(model.factors, centre);
-    const Eigen::MatrixXcd mrow = plan.position_row(about_mean);
+    const DiscSeries about_mean(
+        plan, shifted_column(plan, origin_row, ShiftTable(plan, centre, band), 0));
     const double limit = centre.norm() + model.support_radius;
     // The grid holds the largest region asked for with room to spare: the disc about the mean
     // holding 1 - (1 - q_max)/10 of the probability (a highest-density region of probability q
@@ -383,14 +484,14 @@ QueryAnswers answer_queries(const SE2SpectrumPlan& plan, const PoseModel& model,
     const double q_max =
         *std::max_element(spec.hdr_probabilities.begin(), spec.hdr_probabilities.end());
     const double half =
-        std::min(limit, 1.1 * radius_for(plan, mrow, 1.0 - 0.1 * (1.0 - q_max), limit));
+        std::min(limit, 1.1 * radius_for(about_mean, 1.0 - 0.1 * (1.0 - q_max), limit));
     const std::size_t n = spec.hdr_grid_count;
     a.hdr_origin = centre;
     a.hdr_grid = make_cartesian_grid(-half, half, n, "");
     a.hdr_grid.allocate();
     // The density comes from the unshifted row: a shifted row is exact in its column 0 (all the
     // disc queries use), but its other columns would need a band limit ~ p_max |shift| more.
-    const SE2PositionDensity unshifted(plan, plan.position_row(model.factors),
+    const SE2PositionDensity unshifted(plan, origin_row,
                                        centre.norm() + half * std::numbers::sqrt2 * 1.01);
     const auto density = [&](double x, double y) {
       return unshifted(centre.x() + x, centre.y() + y);
