@@ -51,6 +51,7 @@ add_library(kinerr
   se3/sampling.cpp
   se3/gaussian.cpp
   se3/queries.cpp
+  se3/position_density.cpp
 )
 add_library(kinerr::kinerr ALIAS kinerr)
 # Nothing in these files reads errno: without it sqrt stays one instruction and exp, atan2 skip

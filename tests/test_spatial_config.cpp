@@ -65,6 +65,26 @@ TEST(SpatialConfig, UnknownKeyAndTwoForms) {
                "exactly one of");
 }
 
+TEST(SpatialConfig, BadPositionDensity) {
+  const std::string chain = "chain: {dh: [{a: 1, alpha: 0, d: 0, theta: 0}]}\n";
+  expect_error(kHead + chain + "position_density: {cells: [10, 10]}\n", "position_density.cells",
+               "list of 3");
+  expect_error(kHead + chain + "position_density: {cells: [200, 200, 200]}\n",
+               "position_density.cells", "2^20");
+  expect_error(kHead + chain + "position_density: {half_width: [1, 0, 1]}\n",
+               "position_density.half_width", "> 0");
+  expect_error(kHead + chain + "position_density: {radii: [0.5, 1.2]}\n",
+               "position_density.radii[1]", "(0, 1)");
+  expect_error(kHead + chain + "position_density: {regions: [0]}\n", "position_density.regions[0]",
+               "(0, 1)");
+  const SpatialRunConfig c = parse_spatial_config(
+      kHead + chain + "position_density: {cells: [4, 5, 6], half_width: [1, 2, 3], radii: [0.3]}\n",
+      "t.yaml");
+  EXPECT_EQ(c.position_density.cells[1], 5u);
+  EXPECT_EQ((*c.position_density.half_width)[2], 3.0);
+  EXPECT_EQ(c.position_density.radii, std::vector<double>{0.3});
+}
+
 TEST(SpatialConfig, ParsesDhWithUnitsAndFamilies) {
   const auto c =
       parse_spatial_config(kHead +
@@ -185,6 +205,29 @@ TEST_P(SpatialExample, AgreesWithMonteCarlo) {
     const double m = static_cast<double>(r.position_samples.size()), p = a.monte_carlo.probability;
     EXPECT_NEAR(inside / m, p, 4.5 * std::sqrt(p * (1 - p) * (1 / m - 1 / n)) + 1e-12);
   }
+  // Radii: the kept samples' share within r_p is p, up to their own binomial noise and that of
+  // r_p (SE sqrt(p(1-p)/n) in probability): 4.5 SE of the sum, conservatively.
+  ASSERT_EQ(r.position.radii.size(), c.position_density.radii.size());
+  for (const auto& x : r.position.radii) {
+    double inside = 0;
+    for (const auto& p : r.position_samples) inside += (p - x0).norm() < x.radius;
+    const double m = static_cast<double>(r.position_samples.size()), p = x.probability;
+    const double n = static_cast<double>(c.monte_carlo.samples);
+    EXPECT_NEAR(inside / m, p, 4.5 * (std::sqrt(p * (1 - p) / m) + std::sqrt(p * (1 - p) / n)));
+    EXPECT_GT(x.standard_error, 0.0);
+  }
+  // The grid and each projection hold the same mass, 1 - mass_outside.
+  const auto& g = r.position.grid;
+  double mass = 0;
+  for (double v : r.position.density) mass += v * g.cell_volume();
+  EXPECT_NEAR(mass + r.position.mass_outside, 1.0, 1e-9);
+  EXPECT_LT(r.position.mass_outside, 0.01);
+  for (const auto& pr : r.position.projections) {
+    double m2 = 0;
+    for (double v : pr.density) m2 += v * g.step[pr.axes[0]] * g.step[pr.axes[1]];
+    EXPECT_NEAR(m2, mass, 1e-9);
+  }
+  EXPECT_EQ(r.position.regions.size(), c.position_density.regions.size());
 }
 
 INSTANTIATE_TEST_SUITE_P(Examples, SpatialExample,

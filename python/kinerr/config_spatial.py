@@ -27,7 +27,7 @@ from .config import (B, Choice, I, JointError, Key, Kind, ListOf, N, Nested, Nor
 __all__ = [
     "MappingOf", "SpatialPose", "SpatialLinkError", "DHRow", "DHChain", "PoE", "PoEChain",
     "URDFChain", "Qmc", "SpatialMonteCarlo", "SO3Orientation", "SpatialMethods", "SpatialQuery",
-    "AngleDensity", "SpatialRun", "SPATIAL_SPECS", "SweepPicture", "Sweep", "SWEEP_SPECS",
+    "AngleDensity", "PositionDensity", "SpatialRun", "SPATIAL_SPECS", "SweepPicture", "Sweep", "SWEEP_SPECS",
     "SCHEMA", "build_from_tree",
 ]
 
@@ -93,6 +93,11 @@ SpatialQuery = _spec("SpatialQuery", "queries[i]: P(|x - x0| < eps) (length unit
                      [Key("eps", N(), required=True), Key("delta", N()), Key("centre", _numbers)])
 AngleDensity = _spec("AngleDensity", "angle_density: bins on [0, max] (angle unit).",
                      [Key("bins", I(), 90), Key("max", N())])
+PositionDensity = _spec("PositionDensity", "position_density: the tool-point grid (cells per axis, "
+                        "half_width per axis in the length unit), the probabilities of its radii "
+                        "and highest-density regions.",
+                        [Key("cells", ListOf(I())), Key("half_width", _numbers),
+                         Key("radii", _numbers), Key("regions", _numbers)])
 
 
 class SpatialRun(Spec):
@@ -103,7 +108,8 @@ class SpatialRun(Spec):
         Key("chain", Nested(DHChain, PoEChain, URDFChain), required=True),
         Key("methods", Nested(SpatialMethods), required=True),
         Key("queries", ListOf(Nested(SpatialQuery))), Key("outputs", Nested(Outputs), Outputs),
-        Key("threads", I(), 0), Key("angle_density", Nested(AngleDensity)))
+        Key("threads", I(), 0), Key("angle_density", Nested(AngleDensity)),
+        Key("position_density", Nested(PositionDensity)))
 
     def to_spatial_config(self, source: str = "<python>") -> Any:
         """The C++ SpatialRunConfig, read by the file reader's code and rules; `source` names
@@ -128,6 +134,7 @@ SPATIAL_SPECS: dict[str, tuple[type, ...]] = {
     "methods": (SpatialMethods,), "methods.monte_carlo": (SpatialMonteCarlo,),
     "methods.monte_carlo.qmc": (Qmc,), "methods.so3_orientation": (SO3Orientation,),
     "queries[]": (SpatialQuery,), "angle_density": (AngleDensity,), "outputs": (Outputs,),
+    "position_density": (PositionDensity,),
 }
 # A joint's error: the planar angle families (revolute) or a length family (prismatic).
 for _path in ("chain.dh[].joint_error", "chain.poe.joint_errors[]", "chain.joint_errors{}"):

@@ -282,8 +282,9 @@ def test_spatial_run_from_objects():
                  angle_density=kc.AngleDensity(bins=20))
     result = kc.execute(run)
     assert isinstance(result, kinerr.spatial.SpatialResult)
+    grid = {f"position-grid-{a}{s}" for a in ("xy", "xz", "yz") for s in ("", "-se")}
     assert set(result.densities) == {"angle-error-monte_carlo", "angle-error-so3", "position-xy",
-                                     "position-xz", "position-yz"}
+                                     "position-xz", "position-yz"} | grid
     mc = result.densities["angle-error-monte_carlo"]
     assert np.asarray(mc.values).shape == (20,) and mc.axes[0].name == "omega"
     assert mc.parameters["samples"] == 4000 and len(mc.parameters["standard_error"]) == 20
@@ -357,7 +358,7 @@ def test_every_new_class_refuses_bad_keywords(cls):
 
 
 def test_the_new_classes_are_all_checked():
-    assert len(NEW_CLASSES) == 16 and kc.SpatialRun in NEW_CLASSES and kc.Sweep in NEW_CLASSES
+    assert len(NEW_CLASSES) == 17 and kc.SpatialRun in NEW_CLASSES and kc.Sweep in NEW_CLASSES
 
 
 def test_spatial_defaults_equal_the_readers():

@@ -219,8 +219,8 @@ SpatialRunConfig parse_spatial_config(const YAML::Node& root, const std::string&
   const Field top(root, "", &config.source);
   if (!top.present()) throw ConfigError(source, "", "the file is empty");
   config_detail::check_structure(root, "", config.source);
-  top.expect_map(
-      {"name", "units", "chain", "methods", "queries", "outputs", "threads", "angle_density"});
+  top.expect_map({"name", "units", "chain", "methods", "queries", "outputs", "threads",
+                  "angle_density", "position_density"});
   if (top.child("name").present()) {
     config.name = top.child("name").text();
     if (config.name.empty() || config.name.find_first_of("/\\") != std::string::npos ||
@@ -294,6 +294,36 @@ SpatialRunConfig parse_spatial_config(const YAML::Node& root, const std::string&
       if (v > std::numbers::pi) a.child("max").fail("must be <= 180 deg (pi rad)");
       config.angle_max = v;
     }
+  }
+  if (const Field pd = top.child("position_density"); pd.present()) {
+    pd.expect_map({"cells", "half_width", "radii", "regions"});
+    auto& d = config.position_density;
+    if (const Field c3 = pd.child("cells"); c3.present()) {
+      const auto items = c3.items();
+      if (items.size() != 3) c3.fail("must be a list of 3 cell counts (x, y, z)");
+      for (std::size_t a = 0; a < 3; ++a)
+        d.cells[a] = static_cast<std::size_t>(items[a].integer(1, 1024));
+      if (static_cast<double>(d.cells[0]) * static_cast<double>(d.cells[1]) *
+              static_cast<double>(d.cells[2]) >
+          static_cast<double>(1u << 20))
+        c3.fail("at most 2^20 cells in all");
+    }
+    if (const Field h = pd.child("half_width"); h.present()) {
+      const Eigen::Vector3d v = h.vector3(1.0);
+      if (!(v.minCoeff() > 0.0)) h.fail("must be 3 lengths > 0");
+      d.half_width = v;
+    }
+    auto probabilities = [](const Field& f) {
+      std::vector<double> out;
+      for (const auto& item : f.items()) {
+        const double p = item.number();
+        if (!(p > 0.0 && p < 1.0)) item.fail("must lie in (0, 1)");
+        out.push_back(p);
+      }
+      return out;
+    };
+    if (pd.child("radii").present()) d.radii = probabilities(pd.child("radii"));
+    if (pd.child("regions").present()) d.regions = probabilities(pd.child("regions"));
   }
   if (const Field q = top.child("queries"); q.present())
     for (const auto& item : q.items()) {

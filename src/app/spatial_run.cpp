@@ -67,8 +67,28 @@ SpatialRunResult execute_spatial_run(const SpatialRunConfig& config) {
   const SE3 nominal = chain.nominal();
   result.nominal_joints = nominal_points(chain);
 
-  for (const auto order : config.gaussian_orders)
+  const auto& pd = config.position_density;
+  {
+    // The box: 5 standard deviations of each coordinate about the mean, unless given; an axis
+    // without spread gets a width from the others (or 1e-9 of the arm's reach) to stay valid.
+    const Eigen::Vector3d sd =
+        result.summary.position_covariance.diagonal().cwiseMax(0).cwiseSqrt();
+    const double floor = std::max(1e-3 * sd.maxCoeff(), 1e-9 * (nominal.translation().norm() + 1));
+    SE3PositionDensityOptions o;
+    o.grid = SE3PositionGrid::centred(result.summary.position_mean,
+                                      pd.half_width.value_or((5.0 * sd).cwiseMax(floor)), pd.cells);
+    o.centre = nominal.translation();
+    o.radius_probabilities = pd.radii;
+    o.region_probabilities = pd.regions;
+    result.position = position_density(chain, o, config.monte_carlo);
+  }
+  for (const auto order : config.gaussian_orders) {
     result.gaussians.push_back(propagate_gaussian(chain, order));
+    SE3SamplingOptions g = config.monte_carlo;
+    g.samples = std::min<std::size_t>(g.samples, 1'000'000);
+    result.gaussian_positions.push_back(
+        gaussian_position(result.gaussians.back(), nominal.translation(), pd.radii, g));
+  }
 
   std::vector<SE3BallQuery> balls, angles;
   for (const auto& q : config.queries) {
@@ -169,9 +189,44 @@ nlohmann::json spatial_report(const SpatialRunResult& r) {
   report["xi_mean"] = vec(s.xi_mean);
   report["xi_covariance"] = vec(s.xi_covariance);
   report["xi_covariance_se"] = vec(s.xi_covariance_se);
-  for (std::size_t g = 0; g < r.gaussians.size(); ++g)
+  report["xi_mean_se"] = vec(s.xi_mean_se);
+  report["position_covariance_se"] = vec(s.position_covariance_se);
+  for (std::size_t g = 0; g < r.gaussians.size(); ++g) {
+    const auto& gp = r.gaussian_positions[g];
+    nlohmann::json radii = nlohmann::json::array();
+    for (std::size_t k = 0; k < gp.radii.size(); ++k)
+      radii.push_back({{"probability", gp.radius_probabilities[k]},
+                       {"radius", gp.radii[k]},
+                       {"standard_error", gp.radii_se[k]}});
     report["gaussian"][to_string(c.gaussian_orders[g])] = {
-        {"xi_covariance", vec(r.gaussians[g].covariance)}};
+        {"xi_mean", vec(se3_log(r.gaussians[g].mean * s.nominal.inverse()))},
+        {"xi_covariance", vec(r.gaussians[g].covariance)},
+        {"position_mean", vec(gp.mean)},
+        {"position_covariance", vec(gp.covariance)},
+        {"radii", radii}};
+  }
+  {
+    const auto& p = r.position;
+    nlohmann::json radii = nlohmann::json::array(), regions = nlohmann::json::array();
+    for (const auto& x : p.radii)
+      radii.push_back({{"probability", x.probability},
+                       {"radius", x.radius},
+                       {"standard_error", x.standard_error}});
+    for (const auto& x : p.regions)
+      regions.push_back({{"probability", x.probability},
+                         {"volume", x.volume},
+                         {"volume_se", x.volume_se},
+                         {"level", x.level},
+                         {"level_se", x.level_se}});
+    report["position_density"] = {{"lower", vec(p.grid.lower)},
+                                  {"step", vec(p.grid.step)},
+                                  {"cells", p.grid.cells},
+                                  {"samples", p.samples},
+                                  {"mass_outside", p.mass_outside},
+                                  {"radii_centre", vec(s.nominal.translation())},
+                                  {"radii", radii},
+                                  {"regions", regions}};
+  }
   for (const auto& a : r.answers) {
     nlohmann::json q{{"eps", a.query.eps}, {"monte_carlo", answer_json(a.monte_carlo)}};
     if (a.query.delta) q["delta"] = *a.query.delta;
@@ -196,6 +251,17 @@ std::string format_spatial_summary(const SpatialRunResult& r) {
       << " joints, " << r.summary.samples << " Monte Carlo samples, " << std::fixed
       << std::setprecision(2) << r.seconds << " s\n"
       << std::defaultfloat << std::setprecision(5);
+  for (const auto& x : r.position.radii) {
+    out << "radius holding " << x.probability << ": MC " << x.radius << " +- " << x.standard_error;
+    for (std::size_t g = 0; g < r.gaussian_positions.size(); ++g)
+      out << ", gaussian " << to_string(r.config.gaussian_orders[g]) << " "
+          << r.gaussian_positions[g].radii[&x - r.position.radii.data()];
+    out << " " << r.config.length_unit << "\n";
+  }
+  for (const auto& x : r.position.regions)
+    out << "highest-density region holding " << x.probability << ": volume " << x.volume << " +- "
+        << x.volume_se << " " << r.config.length_unit << "^3, level " << x.level << " +- "
+        << x.level_se << "\n";
   for (const auto& a : r.answers) {
     out << "P(|x - x0| < " << a.query.eps << " " << r.config.length_unit;
     if (a.query.delta) out << ", angle < " << *a.query.delta * 180.0 / std::numbers::pi << " deg";
@@ -258,6 +324,40 @@ GridDensity projection(const SpatialRunResult& r, int i, int j, const char* ni, 
   return d;
 }
 
+/// STEM.npy (cell averages, shape (nx, ny, nz)), STEM-se.npy (their standard errors) and
+/// STEM.json, the sidecar of both.
+void write_position_grid(const SpatialRunResult& r, const std::filesystem::path& stem) {
+  const auto& p = r.position;
+  const auto& g = p.grid;
+  nlohmann::json j;
+  j["kind"] = "cartesian_xyz";
+  const char* names[3] = {"x", "y", "z"};
+  for (int a = 0; a < 3; ++a)
+    j["axes"].push_back({{"name", names[a]},
+                         {"unit", r.config.length_unit},
+                         {"start", g.centre(a, 0)},
+                         {"step", g.step[a]},
+                         {"count", g.cells[static_cast<std::size_t>(a)]}});
+  j["normalisation"] =
+      "tool-point density p(x, y, z) w.r.t. dx dy dz; integrates to 1 - mass_outside over the box";
+  j["sampling"] = "cell averages (count / (n * cell volume))";
+  j["method"] = "monte_carlo";
+  j["standard_error"] = stem.filename().string() + "-se.npy";
+  j["parameters"] = {{"samples", p.samples}, {"mass_outside", p.mass_outside}};
+  j["shape"] = g.cells;
+  j["dtype"] = "float64";
+  j["order"] = "C";
+  j["index"] = "values[i_x, i_y, i_z]";
+  auto path = [&](const char* suffix) {
+    std::filesystem::path f = stem;
+    f += suffix;
+    return f;
+  };
+  write_file_atomically(path(".npy"), encode_npy(g.cells, p.density));
+  write_file_atomically(path("-se.npy"), encode_npy(g.cells, p.standard_error));
+  write_file_atomically(path(".json"), j.dump(2) + "\n");
+}
+
 }  // namespace
 
 std::vector<SpatialDensity> spatial_densities(const SpatialRunResult& r) {
@@ -286,6 +386,26 @@ std::vector<SpatialDensity> spatial_densities(const SpatialRunResult& r) {
          {{"parameters", {{"samples", r.position_samples.size()}}},
           {"quantity", "tool-point projection, histogram of the first Monte Carlo samples"}}});
   }
+  const auto& g = r.position.grid;
+  for (const auto& p : r.position.projections) {
+    const std::string stem = std::string("position-grid-") + names[p.axes[0]] + names[p.axes[1]];
+    GridDensity d;
+    d.kind = GridKind::cartesian_xy;
+    for (const int a : p.axes)
+      d.axes.push_back(Axis{names[a], r.config.length_unit, g.centre(a, 0), g.step[a],
+                            g.cells[static_cast<std::size_t>(a)]});
+    d.method = "monte_carlo";
+    d.sampling = "cell averages";
+    const nlohmann::json extra{
+        {"parameters", {{"samples", r.position.samples}}},
+        {"quantity", "tool-point density projected on the grid's axes (the third integrated out)"}};
+    GridDensity se = d;
+    d.values = p.density;
+    se.values = p.standard_error;
+    se.method = "monte_carlo standard error";
+    out.push_back({stem, std::move(d), extra});
+    out.push_back({stem + "-se", std::move(se), extra});
+  }
   return out;
 }
 
@@ -294,16 +414,18 @@ void write_spatial_outputs(const SpatialRunResult& r, const std::filesystem::pat
   if (r.config.report)
     write_file_atomically(dir / (name + "-report.json"), spatial_report(r).dump(2) + "\n");
   const std::vector<SpatialDensity> densities = spatial_densities(r);
-  if (r.config.npy)
+  if (r.config.npy) {
     for (const SpatialDensity& d : densities)
       write_density(dir / (name + "-" + d.stem), d.density, d.extra);
+    write_position_grid(r, dir / (name + "-position-grid"));
+  }
   if (r.config.png) {
     const GridDensity* mc = &densities[0].density;
     const GridDensity* so3 =
         densities[1].stem == "angle-error-so3" ? &densities[1].density : nullptr;
     const int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
     for (std::size_t k = 0; k < 3; ++k) {
-      const GridDensity& projection = densities[densities.size() - 3 + k].density;
+      const GridDensity& projection = densities[densities.size() - 9 + k].density;
       DensityFigure fig;
       fig.title = name + ": tool point, " + projection.axes[0].name + "-" +
                   projection.axes[1].name + " projection (Monte Carlo), nominal arm";

@@ -1,5 +1,6 @@
 #include "kinerr/se3/queries.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -111,6 +112,52 @@ std::vector<SE3QueryAnswer> ball_probabilities(const SE3Gaussian& gaussian, cons
   for (std::size_t k = 0; k < c.size(); ++k) {
     const double p = c[k] / n;
     out[k] = {p, std::sqrt(p * (1.0 - p) / n)};
+  }
+  return out;
+}
+
+SE3GaussianPosition gaussian_position(const SE3Gaussian& gaussian, const Eigen::Vector3d& centre,
+                                      const std::vector<double>& radius_probabilities,
+                                      const SE3SamplingOptions& options) {
+  constexpr std::size_t kGroups = 16;
+  if (options.samples < 10 * kGroups) throw InvalidInput("samples", "must be >= 160");
+  for (double p : radius_probabilities)
+    if (!(p > 0.0 && p < 1.0))
+      throw InvalidInput("position_density.radii", "probabilities must lie in (0, 1)");
+  const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(gaussian.covariance);
+  const Matrix6d root =
+      eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+  Rng rng(options.seed);
+  std::vector<std::vector<double>> dist(kGroups);
+  std::vector<Eigen::Vector3d> points(options.samples);
+  SE3GaussianPosition out;
+  for (std::size_t i = 0; i < options.samples; ++i) {
+    Vector6d z;
+    for (int d = 0; d < 6; ++d) z[d] = rng.normal();
+    points[i] = (se3_exp(root * z) * gaussian.mean).translation();
+    dist[i % kGroups].push_back((points[i] - centre).norm());
+    out.mean += points[i];
+  }
+  const double n = static_cast<double>(options.samples);
+  out.mean /= n;
+  for (const auto& x : points) out.covariance += (x - out.mean) * (x - out.mean).transpose() / n;
+  auto quantile = [](std::vector<double>& v, double p) {
+    const auto k =
+        static_cast<std::size_t>(std::max(0.0, std::ceil(p * static_cast<double>(v.size())) - 1.0));
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+    return v[k];
+  };
+  std::vector<double> all;
+  for (const auto& d : dist) all.insert(all.end(), d.begin(), d.end());
+  for (double p : radius_probabilities) {
+    std::vector<double> per;
+    for (auto& d : dist) per.push_back(quantile(d, p));
+    double mean = 0.0, var = 0.0;
+    for (double v : per) mean += v / double(kGroups);
+    for (double v : per) var += (v - mean) * (v - mean) / double(kGroups - 1);
+    out.radius_probabilities.push_back(p);
+    out.radii.push_back(quantile(all, p));
+    out.radii_se.push_back(std::sqrt(var / double(kGroups)));
   }
   return out;
 }

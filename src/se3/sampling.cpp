@@ -534,7 +534,7 @@ SE3MonteCarloSummary one_summary(const SE3SamplingPlan& plan, const SE3Chain& ch
     Vector6d s1 = Vector6d::Zero();
     Matrix6d s2 = Matrix6d::Zero(), s4 = Matrix6d::Zero();
     Eigen::Vector3d t1 = Eigen::Vector3d::Zero();
-    Eigen::Matrix3d t2 = Eigen::Matrix3d::Zero();
+    Eigen::Matrix3d t2 = Eigen::Matrix3d::Zero(), t4 = Eigen::Matrix3d::Zero();
   };
   std::vector<Sums> sums(SE3SamplingPlan::block_count(options.samples));
   plan.sample(options, [&](const SE3PoseBlock& b) {
@@ -548,12 +548,15 @@ SE3MonteCarloSummary one_summary(const SE3SamplingPlan& plan, const SE3Chain& ch
       s.s4 += dd.cwiseProduct(dd);
       const Eigen::Vector3d dt = g.translation() - centre_t;
       s.t1 += dt;
-      s.t2 += dt * dt.transpose();
+      const Eigen::Matrix3d tt = dt * dt.transpose();
+      s.t2 += tt;
+      s.t4 += tt.cwiseProduct(tt);
     }
   });
   Sums total;
   for (const Sums& s : sums) {
     total.s1 += s.s1, total.s2 += s.s2, total.s4 += s.s4, total.t1 += s.t1, total.t2 += s.t2;
+    total.t4 += s.t4;
   }
   const double n = static_cast<double>(options.samples);
   const Vector6d m = total.s1 / n;
@@ -566,6 +569,10 @@ SE3MonteCarloSummary one_summary(const SE3SamplingPlan& plan, const SE3Chain& ch
   out.position_mean = centre_t + mt;
   out.position_covariance = total.t2 / n - mt * mt.transpose();
   out.position_mean_se = (out.position_covariance.diagonal() / n).cwiseSqrt();
+  const Eigen::Matrix3d t_second = total.t2 / n;
+  out.position_covariance_se =
+      ((total.t4 / n - t_second.cwiseProduct(t_second)).cwiseMax(0.0) / n).cwiseSqrt();
+  out.xi_mean_se = (out.xi_covariance.diagonal().cwiseMax(0.0) / n).cwiseSqrt();
   return out;
 }
 
@@ -598,12 +605,18 @@ SE3MonteCarloSummary monte_carlo_summary(const SE3Chain& chain, const SE3Samplin
   }
   Eigen::Vector3d var_t = Eigen::Vector3d::Zero();
   Matrix6d var_c = Matrix6d::Zero();
+  Eigen::Matrix3d var_tc = Eigen::Matrix3d::Zero();
+  Vector6d var_m = Vector6d::Zero();
   for (const auto& s : reps) {
     var_t += (s.position_mean - out.position_mean).cwiseAbs2() / (r - 1.0);
     var_c += (s.xi_covariance - out.xi_covariance).cwiseAbs2() / (r - 1.0);
+    var_tc += (s.position_covariance - out.position_covariance).cwiseAbs2() / (r - 1.0);
+    var_m += (s.xi_mean - out.xi_mean).cwiseAbs2() / (r - 1.0);
   }
   out.position_mean_se = (var_t / r).cwiseSqrt();
   out.xi_covariance_se = (var_c / r).cwiseSqrt();
+  out.position_covariance_se = (var_tc / r).cwiseSqrt();
+  out.xi_mean_se = (var_m / r).cwiseSqrt();
   return out;
 }
 

@@ -3,6 +3,7 @@
 // a product of exponentials or a URDF file (docs/config.md, "Spatial arms"). The run answers the
 // tool-point ball queries by Monte Carlo (with standard errors), side by side with the Gaussian
 // orders, and the rotation-angle error by the exact SO(3) harmonic path beside Monte Carlo's.
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -16,6 +17,7 @@
 #include "kinerr/core/grid.hpp"
 #include "kinerr/se3/chain.hpp"
 #include "kinerr/se3/gaussian.hpp"
+#include "kinerr/se3/position_density.hpp"
 #include "kinerr/se3/queries.hpp"
 #include "kinerr/se3/sampling.hpp"
 
@@ -33,6 +35,16 @@ struct SpatialQuery {
   std::optional<Eigen::Vector3d> centre;  ///< base frame, length unit
 };
 
+/// The tool-point grid (`position_density:`): a box about the Monte Carlo mean position of
+/// +- half_width (default: 5 standard deviations of each coordinate), radii about the nominal
+/// tool point and highest-density regions.
+struct SpatialPositionDensityConfig {
+  std::array<std::size_t, 3> cells{40, 40, 40};
+  std::optional<Eigen::Vector3d> half_width;  ///< length unit
+  std::vector<double> radii{0.5, 0.9, 0.99};
+  std::vector<double> regions{0.5, 0.9};
+};
+
 struct SpatialRunConfig {
   std::string name = "run";
   std::string source;
@@ -46,6 +58,7 @@ struct SpatialRunConfig {
   std::size_t angle_bins = 90;        ///< bins of the angle-error density on [0, omega_max]
   std::optional<double> angle_max;    ///< rad; default: from the Monte Carlo sample
   std::vector<SpatialQuery> queries;
+  SpatialPositionDensityConfig position_density;
   bool npy = true, png = true, report = true;
 };
 
@@ -74,7 +87,10 @@ struct SpatialAnswer {
 struct SpatialRunResult {
   SpatialRunConfig config;
   SE3MonteCarloSummary summary;
+  SE3PositionDensity position;         ///< the grid, its projections, radii and regions
   std::vector<SE3Gaussian> gaussians;  ///< one per config.gaussian_orders
+  /// Per Gaussian order: its tool-point mean, covariance and radii (sampled, same probabilities).
+  std::vector<SE3GaussianPosition> gaussian_positions;
   std::vector<SpatialAnswer> answers;
   double angle_max = 0.0;                         ///< rad: the angle-density range [0, angle_max]
   std::vector<double> angle_density_mc;           ///< per bin, w.r.t. d omega (histogram)
@@ -89,8 +105,11 @@ SpatialRunResult execute_spatial_run(const SpatialRunConfig& config);
 std::string format_spatial_summary(const SpatialRunResult& result);
 nlohmann::json spatial_report(const SpatialRunResult& result);
 /// One density file of a spatial run: NAME-STEM.npy with its sidecar (density_sidecar(density,
-/// extra)); STEM is "angle-error-monte_carlo", "angle-error-so3" (with so3_orientation) or
-/// "position-xy", "position-xz", "position-yz".
+/// extra)); STEM is "angle-error-monte_carlo", "angle-error-so3" (with so3_orientation),
+/// "position-xy", "position-xz", "position-yz" (the picture's arm-scale histograms of the kept
+/// samples) and "position-grid-xy", ... with "position-grid-xy-se", ... (the grid's projections
+/// and their standard errors). The 3-D grid itself (NAME-position-grid.npy, -se.npy) is written
+/// by write_spatial_outputs() only: GridDensity has no 3-D Cartesian kind.
 struct SpatialDensity {
   std::string stem;
   GridDensity density;

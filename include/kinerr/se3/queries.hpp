@@ -35,4 +35,18 @@ std::vector<SE3QueryAnswer> ball_probabilities(const SE3Gaussian& gaussian, cons
                                                const std::vector<SE3BallQuery>& queries,
                                                const SE3SamplingOptions& options);
 
+/// Tool-point moments and radii of the Gaussian pose model T = exp(xi^) mean, from
+/// options.samples draws (pseudo-random, seeded): radius r_p with P(|x - centre| < r_p) = p and
+/// its standard error from 16 groups (draw i in group i mod 16).
+struct SE3GaussianPosition {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  std::vector<double> radius_probabilities, radii, radii_se;
+};
+/// @throws InvalidInput ("samples") below 160 draws, ("position_density.radii") for p not in
+/// (0, 1).
+SE3GaussianPosition gaussian_position(const SE3Gaussian& gaussian, const Eigen::Vector3d& centre,
+                                      const std::vector<double>& radius_probabilities,
+                                      const SE3SamplingOptions& options);
+
 }  // namespace kinerr

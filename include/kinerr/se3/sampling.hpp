@@ -77,9 +77,12 @@ struct SE3MonteCarloSummary {
   SE3 nominal;
   Eigen::Vector3d position_mean = Eigen::Vector3d::Zero();
   Eigen::Matrix3d position_covariance = Eigen::Matrix3d::Zero();
+  /// Standard error of each entry of position_covariance (from the sample fourth moments).
+  Eigen::Matrix3d position_covariance_se = Eigen::Matrix3d::Zero();
   /// xi = log(T nominal^{-1}) (left exponential coordinates about the nominal pose).
   Vector6d xi_mean = Vector6d::Zero();
   Matrix6d xi_covariance = Matrix6d::Zero();
+  Vector6d xi_mean_se = Vector6d::Zero();
   /// Standard error of each entry of xi_covariance (from the sample fourth moments).
   Matrix6d xi_covariance_se = Matrix6d::Zero();
 };
