@@ -17,6 +17,7 @@
 #include "kinerr/circle/joint_error.hpp"
 #include "kinerr/core/errors.hpp"
 #include "kinerr/se3/position_density.hpp"
+#include "kinerr/se3/queries.hpp"
 
 namespace kinerr {
 namespace {
@@ -141,6 +142,30 @@ TEST(SE3PositionDensity, IsotropicTranslationMatchesTheClosedForm) {
   // The covariance's standard error: var((x - mu)^2) = 2 s^4 on the diagonal.
   EXPECT_NEAR(m.position_covariance_se(0, 0), std::sqrt(2.0 / n) * s * s,
               0.05 * std::sqrt(2.0 / n) * s * s);
+}
+
+TEST(SE3PositionDensity, GaussianPositionMatchesTheClosedForm) {
+  // A pure-translation link error: the first-order Gaussian is exact, N(t0, s^2 I).
+  const double s = 0.02;
+  Matrix6d cov = Matrix6d::Zero();
+  cov.topLeftCorner<3, 3>() = s * s * Eigen::Matrix3d::Identity();
+  const SE3Chain chain = one_link(cov);
+  const Eigen::Vector3d t0 = chain.nominal().translation();
+  const SE3Gaussian g = propagate_gaussian(chain, SE3GaussianOrder::first);
+  const std::size_t n = 400000;
+  const SE3GaussianPosition p = gaussian_position(g, t0, {0.5, 0.95}, {n, 11, 1});
+  const double se_mean = s / std::sqrt(double(n)), se_var = std::sqrt(2.0 / double(n)) * s * s;
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(p.mean[a], t0[a], kZ * se_mean);
+    EXPECT_NEAR(p.covariance(a, a), s * s, kZ * se_var);
+  }
+  const boost::math::chi_squared chi3(3);
+  for (std::size_t k = 0; k < p.radii.size(); ++k) {
+    const double expected = s * std::sqrt(boost::math::quantile(chi3, p.radius_probabilities[k]));
+    EXPECT_NEAR(p.radii[k], expected, kT * p.radii_se[k]);
+    EXPECT_GT(p.radii_se[k], 0.0);
+  }
+  EXPECT_THROW(gaussian_position(g, t0, {1.5}, {n, 11, 1}), InvalidInput);
 }
 
 TEST(SE3PositionDensity, ExponentialCoordinateMomentsMatchTheAdjointCovariance) {
