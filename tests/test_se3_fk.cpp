@@ -1,7 +1,8 @@
 // Forward kinematics of SE(3) arms against independent references: Orocos KDL (its own DH
 // frames and joint types, built from the same numbers) on seeded random DH, modified-DH and
-// URDF arms; Lynch & Park's published UR5 example; and orientation_factors() against the
-// chain's own rotations.
+// URDF arms; Lynch & Park's published UR5 example; Universal Robots' UR5 and UR10 DH tables
+// against an mpmath reference (scripts/generate_ur_fk_reference.py); and orientation_factors()
+// against the chain's own rotations.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -203,6 +204,70 @@ TEST(SE3ForwardKinematics, UR5DHZeroPose) {
   EXPECT_NEAR(t.translation().y(), -0.19145, 1e-15);
   EXPECT_NEAR(t.translation().z(), -0.005491, 1e-15);
   EXPECT_LT((t.rotation().col(2) - Eigen::Vector3d(0, -1, 0)).cwiseAbs().maxCoeff(), 1e-15);
+}
+
+// Universal Robots' published standard DH tables ("DH parameters for calculations of kinematics
+// and dynamics", universal-robots.com): UR5 as above; UR10 d1 = 0.1273, a2 = -0.612,
+// a3 = -0.5723, d4 = 0.163941, d5 = 0.1157, d6 = 0.0922, the same alphas. Expected poses (rows of
+// [R t], q in deg) from scripts/generate_ur_fk_reference.py (mpmath, 40 digits, its own DH
+// product). By hand: at q = 0 the tool point is (a2 + a3, -(d4 + d6), d1 - d5); at
+// (0, -90, 0, -90, 0, 0) the arm stands upright, z = d1 - a2 - a3 + d5 (UR5 1.001059, UR10 1.4273).
+struct URPose {
+  const char* arm;
+  double q[6];
+  double t[12];
+};
+constexpr URPose kURPoses[] = {
+    {"UR5",
+     {0, 0, 0, 0, 0, 0},
+     {1.0, 0.0, 0.0, -0.81725, 0.0, 0.0, -1.0, -0.19145, 0.0, 1.0, 0.0, -0.005491}},
+    {"UR5",
+     {0, -90, 0, -90, 0, 0},
+     {-1.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0, -0.19145, 0.0, -1.0, 0.0, 1.001059}},
+    {"UR5",
+     {30, -60, 80, -110, -90, 15},
+     {-0.25881904510252076, 0.96592582628906829, 0.0, -0.53063684328168216, 0.96592582628906829,
+      0.25881904510252076, 0.0, -0.43239888807470776, 0.0, 0.0, -1.0, 0.24076239538889286}},
+    {"UR5",
+     {-45, -120, 100, 20, 70, -160},
+     {0.39713126196710285, -0.144543958452599, -0.90630778703664996, -0.26214526635394426,
+      0.85165073963914653, -0.30997551921944468, 0.42261826174069944, 0.067976208089064203,
+      -0.34202014332566873, -0.93969262078590838, 0.0, 0.49672719782787999}},
+    {"UR10",
+     {0, 0, 0, 0, 0, 0},
+     {1.0, 0.0, 0.0, -1.1843, 0.0, 0.0, -1.0, -0.256141, 0.0, 1.0, 0.0, 0.0116}},
+    {"UR10",
+     {0, -90, 0, -90, 0, 0},
+     {-1.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0, -0.256141, 0.0, -1.0, 0.0, 1.4273}},
+    {"UR10",
+     {30, -60, 80, -110, -90, 15},
+     {-0.25881904510252076, 0.96592582628906829, 0.0, -0.74896882581214434, 0.96592582628906829,
+      0.25881904510252076, 0.0, -0.62172011415971234, 0.0, 0.0, -1.0, 0.36936941909079624}},
+    {"UR10",
+     {-45, -120, 100, 20, 70, -160},
+     {0.39713126196710285, -0.144543958452599, -0.90630778703664996, -0.3633828845938379,
+      0.85165073963914653, -0.30997551921944468, 0.42261826174069944, 0.086939124732543688,
+      -0.34202014332566873, -0.93969262078590838, 0.0, 0.73734567514135667}},
+};
+
+TEST(SE3ForwardKinematics, UniversalRobotsPublishedDH) {
+  for (const URPose& p : kURPoses) {
+    const bool ur10 = std::string(p.arm) == "UR10";
+    const double a[] = {0, ur10 ? -0.612 : -0.425, ur10 ? -0.5723 : -0.39225, 0, 0, 0};
+    const double d[] = {
+        ur10 ? 0.1273 : 0.089159, 0, 0, ur10 ? 0.163941 : 0.10915, ur10 ? 0.1157 : 0.09465,
+        ur10 ? 0.0922 : 0.0823};
+    const double alpha[] = {pi / 2, 0, 0, pi / 2, -pi / 2, 0};
+    std::vector<DHRow> rows;
+    for (int k = 0; k < 6; ++k)
+      rows.push_back({a[k], alpha[k], d[k], 0.0, SE3JointType::revolute, ""});
+    std::vector<double> q(6);
+    for (int k = 0; k < 6; ++k) q[static_cast<std::size_t>(k)] = p.q[k] * pi / 180.0;
+    const Eigen::Matrix4d m = dh_chain(rows, DHConvention::standard).forward(q).matrix();
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c)  // double rounding through six products: ~1e-15
+        EXPECT_NEAR(m(r, c), p.t[4 * r + c], 1e-13) << p.arm << " " << r << c;
+  }
 }
 
 SE3 orientation_product(const SO3FactorList& factors, const std::vector<double>& errors) {
