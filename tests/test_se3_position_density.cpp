@@ -153,7 +153,9 @@ TEST(SE3PositionDensity, GaussianPositionMatchesTheClosedForm) {
   const Eigen::Vector3d t0 = chain.nominal().translation();
   const SE3Gaussian g = propagate_gaussian(chain, SE3GaussianOrder::first);
   const std::size_t n = 400000;
-  const SE3GaussianPosition p = gaussian_position(g, t0, {0.5, 0.95}, {n, 11, 1});
+  const SE3PositionGrid grid =
+      SE3PositionGrid::centred(t0, Eigen::Vector3d(3, 2.5, 3.5) * s, {6, 7, 8});
+  const SE3GaussianPosition p = gaussian_position(g, t0, {0.5, 0.95}, {n, 11, 1}, &grid);
   const double se_mean = s / std::sqrt(double(n)), se_var = std::sqrt(2.0 / double(n)) * s * s;
   for (int a = 0; a < 3; ++a) {
     EXPECT_NEAR(p.mean[a], t0[a], kZ * se_mean);
@@ -165,6 +167,23 @@ TEST(SE3PositionDensity, GaussianPositionMatchesTheClosedForm) {
     EXPECT_NEAR(p.radii[k], expected, kT * p.radii_se[k]);
     EXPECT_GT(p.radii_se[k], 0.0);
   }
+  // Projection xz (slot 1): products of the x and z normal CDF differences, y integrated out.
+  ASSERT_EQ(p.projections.size(), 3u);
+  const auto& xz = p.projections[1];
+  ASSERT_EQ(xz.axes[0], 0);
+  ASSERT_EQ(xz.axes[1], 2);
+  auto axis_p = [&](int a, std::size_t c) {
+    const double lo = grid.lower[a] + static_cast<double>(c) * grid.step[a] - t0[a];
+    return phi((lo + grid.step[a]) / s) - phi(lo / s);
+  };
+  const double area = grid.step[0] * grid.step[2];
+  for (std::size_t i = 0; i < 6; ++i)
+    for (std::size_t k = 0; k < 8; ++k) {
+      const double q = axis_p(0, i) * axis_p(2, k);
+      if (q * double(n) < 10) continue;
+      EXPECT_NEAR(xz.density[i * 8 + k], q / area,
+                  kZCell * std::sqrt(q * (1 - q) / double(n)) / area);
+    }
   EXPECT_THROW(gaussian_position(g, t0, {1.5}, {n, 11, 1}), InvalidInput);
 }
 

@@ -82,12 +82,13 @@ SpatialRunResult execute_spatial_run(const SpatialRunConfig& config) {
     o.region_probabilities = pd.regions;
     result.position = position_density(chain, o, config.monte_carlo);
   }
+  const SE3PositionGrid& grid = result.position.grid;
   for (const auto order : config.gaussian_orders) {
     result.gaussians.push_back(propagate_gaussian(chain, order));
     SE3SamplingOptions g = config.monte_carlo;
     g.samples = std::min<std::size_t>(g.samples, 1'000'000);
     result.gaussian_positions.push_back(
-        gaussian_position(result.gaussians.back(), nominal.translation(), pd.radii, g));
+        gaussian_position(result.gaussians.back(), nominal.translation(), pd.radii, g, &grid));
   }
 
   std::vector<SE3BallQuery> balls, angles;
@@ -439,6 +440,32 @@ void write_spatial_outputs(const SpatialRunResult& r, const std::filesystem::pat
       write_density_figure(
           dir / (name + "-position-" + projection.axes[0].name + projection.axes[1].name + ".png"),
           fig);
+    }
+    // The grid's projections, Monte Carlo beside each Gaussian order on one colour scale.
+    for (std::size_t k = 0; k < 3; ++k) {
+      const GridDensity& m = densities[densities.size() - 6 + 2 * k].density;
+      std::vector<GridDensity> gauss;
+      for (const auto& gp : r.gaussian_positions) {
+        GridDensity d = m;
+        d.values = gp.projections[k].density;
+        d.method = "gaussian";
+        gauss.push_back(std::move(d));
+      }
+      DensityFigure fig;
+      const std::string plane = m.axes[0].name + m.axes[1].name;
+      fig.title = name + ": tool point, " + m.axes[0].name + "-" + m.axes[1].name +
+                  " projection of the grid, Monte Carlo and Gaussians";
+      fig.panels = {{&m, "Monte Carlo"}};
+      for (std::size_t g = 0; g < gauss.size(); ++g)
+        fig.panels.push_back(
+            {&gauss[g], std::string("Gaussian ") + to_string(r.config.gaussian_orders[g])});
+      fig.length_unit = r.config.length_unit;
+      PolylineOverlay arm;
+      for (const auto& p : r.nominal_joints)
+        arm.points.emplace_back(p[pairs[k][0]], p[pairs[k][1]]);
+      arm.label = "nominal arm";
+      fig.polylines.push_back(arm);
+      write_density_figure(dir / (name + "-position-grid-" + plane + ".png"), fig);
     }
     std::vector<OrientationCurve> curves{{mc, "Monte Carlo"}};
     if (so3) curves.push_back({so3, "SO(3) harmonic analysis"});

@@ -118,8 +118,10 @@ std::vector<SE3QueryAnswer> ball_probabilities(const SE3Gaussian& gaussian, cons
 
 SE3GaussianPosition gaussian_position(const SE3Gaussian& gaussian, const Eigen::Vector3d& centre,
                                       const std::vector<double>& radius_probabilities,
-                                      const SE3SamplingOptions& options) {
+                                      const SE3SamplingOptions& options,
+                                      const SE3PositionGrid* grid) {
   constexpr std::size_t kGroups = 16;
+  if (grid) grid->validate();
   if (options.samples < 10 * kGroups) throw InvalidInput("samples", "must be >= 160");
   for (double p : radius_probabilities)
     if (!(p > 0.0 && p < 1.0))
@@ -141,6 +143,30 @@ SE3GaussianPosition gaussian_position(const SE3Gaussian& gaussian, const Eigen::
   const double n = static_cast<double>(options.samples);
   out.mean /= n;
   for (const auto& x : points) out.covariance += (x - out.mean) * (x - out.mean).transpose() / n;
+  if (grid) {
+    for (int dropped = 2; dropped >= 0; --dropped) {
+      SE3PositionProjection pr;
+      pr.axes = {dropped == 0 ? 1 : 0, dropped == 2 ? 1 : 2};
+      const auto a = static_cast<std::size_t>(pr.axes[0]), b = static_cast<std::size_t>(pr.axes[1]);
+      const std::size_t na = grid->cells[a], nb = grid->cells[b];
+      std::vector<double> count(na * nb, 0.0);
+      for (const auto& x : points) {
+        const double u =
+            std::floor((x[pr.axes[0]] - grid->lower[pr.axes[0]]) / grid->step[pr.axes[0]]);
+        const double v =
+            std::floor((x[pr.axes[1]] - grid->lower[pr.axes[1]]) / grid->step[pr.axes[1]]);
+        if (u >= 0 && v >= 0 && u < double(na) && v < double(nb))
+          count[static_cast<std::size_t>(u) * nb + static_cast<std::size_t>(v)] += 1.0;
+      }
+      const double area = grid->step[pr.axes[0]] * grid->step[pr.axes[1]];
+      for (double c : count) {
+        const double p = c / n;
+        pr.density.push_back(p / area);
+        pr.standard_error.push_back(std::sqrt(p * (1.0 - p) / n) / area);
+      }
+      out.projections.push_back(std::move(pr));
+    }
+  }
   auto quantile = [](std::vector<double>& v, double p) {
     const auto k =
         static_cast<std::size_t>(std::max(0.0, std::ceil(p * static_cast<double>(v.size())) - 1.0));

@@ -118,7 +118,10 @@ struct SpatialDensity {
 /// The densities write_spatial_outputs() writes, in that order (one place builds them for the
 /// files and for Python).
 std::vector<SpatialDensity> spatial_densities(const SpatialRunResult& result);
-/// NAME-report.json, NAME-angle-error-{so3,monte_carlo}.npy/.json, NAME-spatial.png.
+/// NAME-report.json, the densities above as NAME-STEM.npy/.json, NAME-position-grid.npy/-se.npy/
+/// .json, and the pictures NAME-position-{xy,xz,yz}.png (arm scale, nominal arm drawn),
+/// NAME-position-grid-{xy,xz,yz}.png (Monte Carlo beside each Gaussian order),
+/// NAME-angle-error.png.
 void write_spatial_outputs(const SpatialRunResult& result, const std::filesystem::path& directory);
 
 }  // namespace kinerr

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "kinerr/se3/gaussian.hpp"
+#include "kinerr/se3/position_density.hpp"
 #include "kinerr/se3/sampling.hpp"
 
 namespace kinerr {
@@ -38,15 +39,19 @@ std::vector<SE3QueryAnswer> ball_probabilities(const SE3Gaussian& gaussian, cons
 /// Tool-point moments and radii of the Gaussian pose model T = exp(xi^) mean, from
 /// options.samples draws (pseudo-random, seeded): radius r_p with P(|x - centre| < r_p) = p and
 /// its standard error from 16 groups (draw i in group i mod 16).
+/// With a grid, also the tool point's three projections on it (the estimator and order of
+/// position_density(): cell averages, binomial standard errors; xy, xz, yz).
 struct SE3GaussianPosition {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
   std::vector<double> radius_probabilities, radii, radii_se;
+  std::vector<SE3PositionProjection> projections;  ///< empty without a grid
 };
 /// @throws InvalidInput ("samples") below 160 draws, ("position_density.radii") for p not in
-/// (0, 1).
+/// (0, 1); grid->validate().
 SE3GaussianPosition gaussian_position(const SE3Gaussian& gaussian, const Eigen::Vector3d& centre,
                                       const std::vector<double>& radius_probabilities,
-                                      const SE3SamplingOptions& options);
+                                      const SE3SamplingOptions& options,
+                                      const SE3PositionGrid* grid = nullptr);
 
 }  // namespace kinerr
