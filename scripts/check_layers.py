@@ -30,7 +30,7 @@ STAGES = {
             "synthesis", "exact", "resolution", "radial_window", "singular_terms", "accuracy", "gaussian", "sampling", "queries", "query_monte_carlo", "query_report",
             "diagnostics", "sensitivity"],
     "se3": ["group", "chain", "urdf", "sampling", "gaussian", "position_density", "queries"],
-    "app": ["csv", "sha256", "provenance_json", "io", "output_set", "png_writer", "plot", "limits", "yaml_field", "config_chain", "config",
+    "app": ["csv", "sha256", "provenance_json", "io", "output_set", "png_writer", "plot", "plot_spatial", "limits", "yaml_field", "config_chain", "config",
             "spatial", "spatial_config", "spatial_run", "resources", "fourier_setup",
             "run_densities", "cross_check", "run", "sweep", "allocate", "allocate_config"],
 }

@@ -91,6 +91,7 @@ add_library(kinerr_app
   app/io.cpp
   app/plot_canvas.cpp
   app/plot.cpp
+  app/plot_spatial.cpp
   app/sweep.cpp
   app/allocate_config.cpp
   app/allocate.cpp

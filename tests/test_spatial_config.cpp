@@ -169,6 +169,8 @@ TEST_P(SpatialExample, AgreesWithMonteCarlo) {
   c.monte_carlo.samples = 100000;
   c.monte_carlo.seed = 2024;
   c.gaussian_orders = {SE3GaussianOrder::first};
+  // The SO(3) axis map costs seconds at L = 64: checked on one example.
+  c.so3_axis_map = std::string(GetParam()) == "ur5-large";
   const SpatialRunResult r = execute_spatial_run(c);
   const bool so3 = c.so3_band_limit.has_value();
   int with_delta = 0;
@@ -193,6 +195,23 @@ TEST_P(SpatialExample, AgreesWithMonteCarlo) {
     }
     ASSERT_GT(dof, 30);
     EXPECT_LT(chi2 / dof, 1.6) << "chi2/dof " << chi2 / dof;
+  }
+  if (c.so3_axis_map) {
+    // The rotation axis on the equal-area map, the same way (cells of >= 25 expected counts).
+    const double n = static_cast<double>(c.monte_carlo.samples);
+    double chi2 = 0;
+    int dof = 0;
+    const double cells = static_cast<double>(r.axis_density_so3.size());
+    ASSERT_EQ(r.axis_density_mc.size(), r.axis_density_so3.size());
+    for (std::size_t j = 0; j < r.axis_density_so3.size(); ++j) {
+      const double expected = r.axis_density_so3[j] / cells * n;
+      if (expected < 25) continue;
+      const double observed = r.axis_density_mc[j] / cells * n;
+      chi2 += (observed - expected) * (observed - expected) / expected;
+      ++dof;
+    }
+    ASSERT_GT(dof, 30);
+    EXPECT_LT(chi2 / dof, 1.6) << "axis chi2/dof " << chi2 / dof;
   }
   // Position queries: an independent count on the first 20000 samples (a subset of the same
   // stream; the difference has SE sqrt(p(1-p)(1/m - 1/n))).

@@ -83,7 +83,9 @@ Qmc = _spec("Qmc", "methods.monte_carlo.qmc: scrambled Sobol' points in `replica
 SpatialMonteCarlo = _spec("SpatialMonteCarlo", "methods.monte_carlo of a spatial run.", [
     Key("samples", I(), 1_000_000), Key("seed", I(), 1), Key("qmc", Nested(Qmc))])
 SO3Orientation = _spec("SO3Orientation", "methods.so3_orientation: the exact SO(3) law of the "
-                       "orientation at band limit L.", [Key("band_limit", I(), required=True)])
+                       "orientation at band limit L (axis_map: also its rotation-axis "
+                       "distribution).", [Key("band_limit", I(), required=True),
+                                          Key("axis_map", B(), False)])
 SpatialMethods = _spec("SpatialMethods", "methods of a spatial run (monte_carlo required).", [
     Key("monte_carlo", Nested(SpatialMonteCarlo), required=True),
     Key("gaussian", ListOf(Choice("first", "second", "fourth"))),

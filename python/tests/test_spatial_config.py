@@ -331,6 +331,8 @@ def bad_values(kind):
         return [(7, "must be")]
     if isinstance(kind, kc.Text):
         return [(7, "must be a string")]
+    if isinstance(kind, kc.Bool):
+        return [(1, "must be True or False")]
     if isinstance(kind, (kc.Number, kc.Integer)):
         return [("1", "must be a"), (float("nan"), "finite")]
     raise AssertionError(f"no bad values for {kind!r}")

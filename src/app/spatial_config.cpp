@@ -281,8 +281,9 @@ SpatialRunConfig parse_spatial_config(const YAML::Node& root, const std::string&
                                                            : SE3GaussianOrder::fourth);
     }
   if (const Field s = m.child("so3_orientation"); s.present()) {
-    s.expect_map({"band_limit"});
+    s.expect_map({"band_limit", "axis_map"});
     config.so3_band_limit = static_cast<int>(s.required("band_limit").integer(1, 256));
+    if (s.child("axis_map").present()) config.so3_axis_map = s.child("axis_map").boolean();
     checked(s, [&] { return orientation_factors(config.chain).size(); });
   }
   if (const Field a = top.child("angle_density"); a.present()) {

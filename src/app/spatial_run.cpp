@@ -10,6 +10,7 @@
 
 #include "kinerr/app/io.hpp"
 #include "kinerr/app/plot.hpp"
+#include "kinerr/app/plot_spatial.hpp"
 #include "kinerr/app/spatial.hpp"
 #include "kinerr/core/errors.hpp"
 #include "kinerr/so3/marginals.hpp"
@@ -130,6 +131,8 @@ SpatialRunResult execute_spatial_run(const SpatialRunConfig& config) {
   const std::size_t bins = config.angle_bins;
   const double step = result.angle_max / static_cast<double>(bins);
   std::vector<std::uint64_t> counts(bins, 0);
+  const int nl = result.axis_longitude_bins, nz = result.axis_z_bins;
+  std::vector<std::uint64_t> axis_counts(static_cast<std::size_t>(nl * nz), 0);
   result.position_samples.resize(std::min(kPictureSamples, config.monte_carlo.samples));
   std::mutex mutex;
   const Eigen::Matrix3d rn = nominal.rotation();
@@ -137,8 +140,18 @@ SpatialRunResult execute_spatial_run(const SpatialRunConfig& config) {
   pass.replicate = 0;
   SE3SamplingPlan sampler(chain);
   sampler.sample(pass, [&](const SE3PoseBlock& b) {
-    std::vector<std::uint64_t> local(bins, 0);
+    std::vector<std::uint64_t> local(bins, 0), local_axis(axis_counts.size(), 0);
     for (std::size_t i = 0; i < b.count; ++i) {
+      // The axis of E = R_nom^T R (so3_log; an exact identity has no axis and is skipped).
+      const Eigen::Vector3d phi = so3_log(rn.transpose() * b.pose(i).rotation());
+      if (phi.norm() > 0.0) {
+        const Eigen::Vector3d a = phi.normalized();
+        const double lon = std::atan2(a.y(), a.x());
+        const int ip = std::clamp(
+            static_cast<int>((lon + std::numbers::pi) / (2 * std::numbers::pi) * nl), 0, nl - 1);
+        const int iz = std::clamp(static_cast<int>((a.z() + 1.0) / 2.0 * nz), 0, nz - 1);
+        ++local_axis[static_cast<std::size_t>(iz * nl + ip)];
+      }
       double tr = 0.0;  // trace(R R_nom^T)
       for (int e = 0; e < 9; ++e) tr += b.r[e][i] * rn(e / 3, e % 3);
       const double omega = std::acos(std::clamp((tr - 1.0) / 2.0, -1.0, 1.0));
@@ -149,7 +162,14 @@ SpatialRunResult execute_spatial_run(const SpatialRunConfig& config) {
     }
     const std::lock_guard lock(mutex);  // integer sums: the order does not matter
     for (std::size_t j = 0; j < bins; ++j) counts[j] += local[j];
+    for (std::size_t j = 0; j < axis_counts.size(); ++j) axis_counts[j] += local_axis[j];
   });
+  for (const auto c : axis_counts)
+    result.axis_density_mc.push_back(static_cast<double>(c) / static_cast<double>(pass.samples) *
+                                     nl * nz);
+  if (spectrum && config.so3_axis_map)
+    result.axis_density_so3 =
+        axis_density(*plan, *spectrum, EqualAreaMap{nl, nz}, 0, config.monte_carlo.threads).values;
   const auto n = static_cast<double>(pass.samples);
   for (std::size_t j = 0; j < bins; ++j) {
     const double p = static_cast<double>(counts[j]) / n;
@@ -467,6 +487,12 @@ void write_spatial_outputs(const SpatialRunResult& r, const std::filesystem::pat
       fig.polylines.push_back(arm);
       write_density_figure(dir / (name + "-position-grid-" + plane + ".png"), fig);
     }
+    std::vector<AxisMapPanel> axis{{&r.axis_density_mc, "Monte Carlo"}};
+    if (!r.axis_density_so3.empty())
+      axis.push_back({&r.axis_density_so3, "SO(3) harmonic analysis"});
+    write_axis_map_figure(dir / (name + "-axis.png"),
+                          name + ": rotation axis of R_nom^T R, equal-area map", axis,
+                          r.axis_longitude_bins, r.axis_z_bins);
     std::vector<OrientationCurve> curves{{mc, "Monte Carlo"}};
     if (so3) curves.push_back({so3, "SO(3) harmonic analysis"});
     write_orientation_figure(dir / (name + "-angle-error.png"),

@@ -34,7 +34,7 @@ printf '%s\nname: tiny3\nchain: {dh: [{a: 0.5, alpha: 90, d: 0.1, theta: 0, join
   fail "good: exit $? ($(cat "$work/good.err"))"
 for f in tiny3-report.json tiny3-angle-error-so3.npy tiny3-angle-error-monte_carlo.json tiny3-position-xy.png \
   tiny3-position-grid.npy tiny3-position-grid-se.npy tiny3-position-grid.json tiny3-position-grid-xz.png \
-  tiny3-angle-error.png; do
+  tiny3-axis.png tiny3-angle-error.png; do
   [ -s "$work/good/$f" ] || fail "good: $f not written"
 done
 grep -qF "SO(3)" "$work/good.out" || fail "good: summary lacks the SO(3) answer: $(cat "$work/good.out")"

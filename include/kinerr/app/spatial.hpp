@@ -55,8 +55,10 @@ struct SpatialRunConfig {
   SE3SamplingOptions monte_carlo;
   std::vector<SE3GaussianOrder> gaussian_orders;
   std::optional<int> so3_band_limit;  ///< methods.so3_orientation.band_limit
-  std::size_t angle_bins = 90;        ///< bins of the angle-error density on [0, omega_max]
-  std::optional<double> angle_max;    ///< rad; default: from the Monte Carlo sample
+  /// methods.so3_orientation.axis_map: also the SO(3) axis cell averages (seconds at L = 64).
+  bool so3_axis_map = false;
+  std::size_t angle_bins = 90;      ///< bins of the angle-error density on [0, omega_max]
+  std::optional<double> angle_max;  ///< rad; default: from the Monte Carlo sample
   std::vector<SpatialQuery> queries;
   SpatialPositionDensityConfig position_density;
   bool npy = true, png = true, report = true;
@@ -92,10 +94,15 @@ struct SpatialRunResult {
   /// Per Gaussian order: its tool-point mean, covariance and radii (sampled, same probabilities).
   std::vector<SE3GaussianPosition> gaussian_positions;
   std::vector<SpatialAnswer> answers;
-  double angle_max = 0.0;                         ///< rad: the angle-density range [0, angle_max]
-  std::vector<double> angle_density_mc;           ///< per bin, w.r.t. d omega (histogram)
-  std::vector<double> angle_density_mc_se;        ///< binomial standard error per bin
-  std::vector<double> angle_density_so3;          ///< cell averages from the SO(3) series
+  double angle_max = 0.0;                   ///< rad: the angle-density range [0, angle_max]
+  std::vector<double> angle_density_mc;     ///< per bin, w.r.t. d omega (histogram)
+  std::vector<double> angle_density_mc_se;  ///< binomial standard error per bin
+  std::vector<double> angle_density_so3;    ///< cell averages from the SO(3) series
+  /// Rotation-axis distribution of E = R_nom^T R_end on the equal-area map (so3/marginals.hpp):
+  /// the Monte Carlo histogram (w.r.t. the normalised area) and, with so3_axis_map, the SO(3)
+  /// cell averages.
+  int axis_longitude_bins = 36, axis_z_bins = 18;
+  std::vector<double> axis_density_mc, axis_density_so3;
   std::vector<Eigen::Vector3d> position_samples;  ///< first samples, for the picture
   std::vector<Eigen::Vector3d> nominal_joints;    ///< nominal joint origins, base to tool
   double seconds = 0.0;
