@@ -18,7 +18,7 @@ chain:
 methods:
   monte_carlo: {samples: 1000000, seed: 11}
   gaussian: [first, second, fourth]
-  so3_orientation: {band_limit: 48}
+  so3_orientation: {band_limit: 48, axis_map: true}
 queries:
   - {eps: 0.05}
   - {eps: 0.1}

@@ -238,7 +238,8 @@ nlohmann::json spatial_report(const SpatialRunResult& r) {
                          {"volume", x.volume},
                          {"volume_se", x.volume_se},
                          {"level", x.level},
-                         {"level_se", x.level_se}});
+                         {"level_se", x.level_se},
+                         {"level_count", x.level_count}});
     report["position_density"] = {{"lower", vec(p.grid.lower)},
                                   {"step", vec(p.grid.step)},
                                   {"cells", p.grid.cells},
@@ -282,7 +283,7 @@ std::string format_spatial_summary(const SpatialRunResult& r) {
   for (const auto& x : r.position.regions)
     out << "highest-density region holding " << x.probability << ": volume " << x.volume << " +- "
         << x.volume_se << " " << r.config.length_unit << "^3, level " << x.level << " +- "
-        << x.level_se << "\n";
+        << x.level_se << " (" << std::lround(x.level_count) << " samples per cell at the level)\n";
   for (const auto& a : r.answers) {
     out << "P(|x - x0| < " << a.query.eps << " " << r.config.length_unit;
     if (a.query.delta) out << ", angle < " << *a.query.delta * 180.0 / std::numbers::pi << " deg";

@@ -255,6 +255,7 @@ SE3PositionDensity position_density(const SE3Chain& chain,
       for (std::size_t g = 0; g < groups; ++g) v[g] = per[g][r].volume, l[g] = per[g][r].level;
       out.regions[r].volume_se = group_se(v);
       out.regions[r].level_se = group_se(l);
+      out.regions[r].level_count = out.regions[r].level * vol * n;
       if (qmc) {  // Sobol': the replicates' mean is the estimate
         out.regions[r].volume = std::accumulate(v.begin(), v.end(), 0.0) / double(groups);
         out.regions[r].level = std::accumulate(l.begin(), l.end(), 0.0) / double(groups);

@@ -55,10 +55,14 @@ struct SE3Radius {
 
 /// The smallest set of cells, taken in decreasing density, that holds `probability`: its volume
 /// (the last cell counted by the fraction it needs) and level (the density of that last cell).
+/// The standard errors cover the sampling spread only: ranking noisy cells biases both when the
+/// cells at the level hold few samples (level_count, the expected count of such a cell; the bias
+/// falls like 1 / level_count; docs/conventions.md §22).
 struct SE3DensityRegion {
   double probability = 0.0;
   double volume = 0.0, volume_se = 0.0;
   double level = 0.0, level_se = 0.0;
+  double level_count = 0.0;  ///< level * cell volume * samples
 };
 
 /// A 2-D projection: the density integrated over the dropped axis, on the grid's other two axes
