@@ -128,6 +128,8 @@ TEST(SE3PositionDensity, IsotropicTranslationMatchesTheClosedForm) {
     EXPECT_NEAR(r.volume, volume, kT * r.volume_se) << r.probability;
     EXPECT_NEAR(r.level, sorted[k], kT * r.level_se) << r.probability;
     EXPECT_GT(r.volume_se, 0.0);
+    EXPECT_DOUBLE_EQ(r.level_count, r.level * o.grid.cell_volume() * n);
+    EXPECT_GT(r.level_count, 250.0);  // the regime where the ranking bias is below the SE
   }
 
   // Moments: the summary of the same arm.

@@ -195,7 +195,11 @@ def test_spatial_objects_equal_cli(example, source_dir, cli, tmp_path):
         sidecar = json.loads((out / f"{name}-{stem}.json").read_text())
         assert result.sidecars[stem] == sidecar, stem
         assert density.parameters == sidecar["parameters"], stem
-    assert len(result.densities) == len(list(out.glob("*.npy")))
+    # The 3-D tool-point grid and its standard errors are files only (no 3-D Cartesian
+    # GridDensity kind); its projections are among the densities.
+    grid = {f"{name}-position-grid.npy", f"{name}-position-grid-se.npy"}
+    stems = {f"{name}-{s}.npy" for s in result.densities}
+    assert {p.name for p in out.glob("*.npy")} == stems | grid
     report, cli_report = result.report(), json.loads((out / f"{name}-report.json").read_text())
     assert ("gaussian" in report) == (example == GAUSSIAN_EXAMPLE)
     report.pop("seconds"), cli_report.pop("seconds")
