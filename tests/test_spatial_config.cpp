@@ -250,7 +250,8 @@ TEST_P(SpatialExample, AgreesWithMonteCarlo) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Examples, SpatialExample,
-                         ::testing::Values("ur5", "ur5-large", "panda", "arm7-urdf"));
+                         ::testing::Values("ur5", "ur5-large", "panda", "panda-realistic",
+                                           "arm7-urdf", "arm7-realistic"));
 
 }  // namespace
 }  // namespace kinerr
