@@ -5,9 +5,13 @@
 
 #include <unistd.h>
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 
+#include "kinerr/app/plot.hpp"
+#include "kinerr/app/plot_spatial.hpp"
 #include "kinerr/app/spatial.hpp"
 #include "kinerr/core/errors.hpp"
 
@@ -161,6 +165,42 @@ TEST_F(SpatialUrdf, FloatingJointRefused) {
 // SE: family-wise rate below 2e-4), the SO(3) angle density against the histogram by chi^2 per
 // degree of freedom (bins with >= 25 expected counts; 90 bins: chi^2/dof < 1.6 fails with
 // probability < 1e-4 under the null), and the ball queries against a count on the kept samples.
+// The axis map draws cell (iz, ilongitude) as a block of about (520 / 36) x (260 / 18) pixels in
+// density_colour() of its value: one raised cell among ones shows as such a block, the others as
+// the rest of the two panels.
+TEST(SpatialPlot, AxisMapDrawsEachCellInItsColour) {
+  const int nl = 36, nz = 18;
+  std::vector<double> values(nl * nz, 1.0);
+  values[0] = 3.0;  // iz = 0 (z near -1, bottom), longitude near -180 deg (left)
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("kinerr-axis-" + std::to_string(::getpid()));
+  const auto path = dir / "axis.png";
+  write_axis_map_figure(path, "t", {{&values, "a"}, {&values, "b"}}, nl, nz);
+  const PngImage png = read_png(path);
+  // Cairo rounds colour channels to 8 bits its own way: within one level.
+  auto near = [](std::uint32_t p, double v) {
+    const Colour c = density_colour(v, 0.0, 3.0);
+    const double want[3] = {c.r, c.g, c.b};
+    for (int k = 0; k < 3; ++k) {
+      const double got = static_cast<double>((p >> (16 - 8 * k)) & 0xFFu);
+      if (std::abs(got - want[k] * 255.0) > 1.0) return false;
+    }
+    return true;
+  };
+  long high = 0, one = 0;
+  for (std::uint32_t p : png.pixels) {
+    high += near(p, 3.0);
+    one += near(p, 1.0);
+  }
+  const double cell = (520.0 / nl) * (260.0 / nz);  // ~209 pixels
+  // Two panels; the colour bar also shows both colours in a few rows each.
+  EXPECT_NEAR(static_cast<double>(high), 2 * cell, 0.35 * cell);
+  EXPECT_NEAR(static_cast<double>(one), 2 * (nl * nz - 1) * cell, 0.05 * 2 * nl * nz * cell);
+  EXPECT_THROW(write_axis_map_figure(path, "t", {{&values, "a"}}, nl, nz + 1), InvalidInput);
+  EXPECT_THROW(write_axis_map_figure(path, "t", {}, nl, nz), InvalidInput);
+  std::filesystem::remove_all(dir);
+}
+
 class SpatialExample : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(SpatialExample, AgreesWithMonteCarlo) {
