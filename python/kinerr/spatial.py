@@ -39,7 +39,8 @@ class SpatialResult:
     @property
     def densities(self) -> dict:
         """{stem: kinerr.GridDensity}: the arrays the CLI writes as NAME-STEM.npy
-        (angle-error-monte_carlo, angle-error-so3, position-xy, position-xz, position-yz), with
+        (angle-error-monte_carlo, angle-error-so3, position-xy, position-xz, position-yz,
+        position-grid-{xy,xz,yz} and their standard errors position-grid-{xy,xz,yz}-se), with
         their axes and their sidecars' parameters."""
         if self._densities is None:
             self._densities = self.raw.densities
