@@ -1,6 +1,6 @@
 // Spatial configurations (app/spatial.hpp): the bad inputs of issue 14 item 9 give one
-// ConfigError naming the field or URDF element; the UR5 example's SO(3) angle law and its
-// queries agree with Monte Carlo.
+// ConfigError naming the field or URDF element; the axis map draws its cells. The examples'
+// checks against Monte Carlo are in test_spatial_examples.cpp.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -160,11 +160,6 @@ TEST_F(SpatialUrdf, FloatingJointRefused) {
   EXPECT_NE(m.find("not supported"), std::string::npos) << m;
 }
 
-// The UR5 (realistic and large errors) and Panda examples (published DH tables) at 1e5 samples:
-// the exact SO(3) P(angle < delta) within 4 Monte Carlo standard errors (two or three queries, 4
-// SE: family-wise rate below 2e-4), the SO(3) angle density against the histogram by chi^2 per
-// degree of freedom (bins with >= 25 expected counts; 90 bins: chi^2/dof < 1.6 fails with
-// probability < 1e-4 under the null), and the ball queries against a count on the kept samples.
 // The axis map draws cell (iz, ilongitude) as a block of about (520 / 36) x (260 / 18) pixels in
 // density_colour() of its value: one raised cell among ones shows as such a block, the others as
 // the rest of the two panels.
@@ -200,98 +195,6 @@ TEST(SpatialPlot, AxisMapDrawsEachCellInItsColour) {
   EXPECT_THROW(write_axis_map_figure(path, "t", {}, nl, nz), InvalidInput);
   std::filesystem::remove_all(dir);
 }
-
-class SpatialExample : public ::testing::TestWithParam<const char*> {};
-
-TEST_P(SpatialExample, AgreesWithMonteCarlo) {
-  SpatialRunConfig c =
-      load_spatial_config(std::string(KINERR_SOURCE_DIR) + "/examples/" + GetParam() + ".yaml");
-  c.monte_carlo.samples = 100000;
-  c.monte_carlo.seed = 2024;
-  c.gaussian_orders = {SE3GaussianOrder::first};
-  // The SO(3) axis map costs seconds at L = 64: checked on one example.
-  c.so3_axis_map = std::string(GetParam()) == "ur5-large";
-  const SpatialRunResult r = execute_spatial_run(c);
-  const bool so3 = c.so3_band_limit.has_value();
-  int with_delta = 0;
-  for (const auto& a : r.answers) {
-    if (!a.query.delta || !so3) continue;
-    ++with_delta;
-    ASSERT_TRUE(a.so3_angle && a.monte_carlo_angle);
-    EXPECT_NEAR(*a.so3_angle, a.monte_carlo_angle->probability,
-                4 * a.monte_carlo_angle->standard_error);
-  }
-  if (so3) {
-    EXPECT_GE(with_delta, 2);
-    const double n = static_cast<double>(c.monte_carlo.samples), step = r.angle_max / c.angle_bins;
-    double chi2 = 0;
-    int dof = 0;
-    for (std::size_t j = 0; j < c.angle_bins; ++j) {
-      const double expected = r.angle_density_so3[j] * step * n;
-      if (expected < 25) continue;
-      const double observed = r.angle_density_mc[j] * step * n;
-      chi2 += (observed - expected) * (observed - expected) / expected;
-      ++dof;
-    }
-    ASSERT_GT(dof, 30);
-    EXPECT_LT(chi2 / dof, 1.6) << "chi2/dof " << chi2 / dof;
-  }
-  if (c.so3_axis_map) {
-    // The rotation axis on the equal-area map, the same way (cells of >= 25 expected counts).
-    const double n = static_cast<double>(c.monte_carlo.samples);
-    double chi2 = 0;
-    int dof = 0;
-    const double cells = static_cast<double>(r.axis_density_so3.size());
-    ASSERT_EQ(r.axis_density_mc.size(), r.axis_density_so3.size());
-    for (std::size_t j = 0; j < r.axis_density_so3.size(); ++j) {
-      const double expected = r.axis_density_so3[j] / cells * n;
-      if (expected < 25) continue;
-      const double observed = r.axis_density_mc[j] / cells * n;
-      chi2 += (observed - expected) * (observed - expected) / expected;
-      ++dof;
-    }
-    ASSERT_GT(dof, 30);
-    EXPECT_LT(chi2 / dof, 1.6) << "axis chi2/dof " << chi2 / dof;
-  }
-  // Position queries: an independent count on the first 20000 samples (a subset of the same
-  // stream; the difference has SE sqrt(p(1-p)(1/m - 1/n))).
-  const Eigen::Vector3d x0 = r.summary.nominal.translation();
-  for (const auto& a : r.answers) {
-    if (a.query.delta) continue;
-    double inside = 0;
-    for (const auto& p : r.position_samples) inside += (p - x0).norm() < a.query.eps;
-    const double n = static_cast<double>(c.monte_carlo.samples);
-    const double m = static_cast<double>(r.position_samples.size()), p = a.monte_carlo.probability;
-    EXPECT_NEAR(inside / m, p, 4.5 * std::sqrt(p * (1 - p) * (1 / m - 1 / n)) + 1e-12);
-  }
-  // Radii: the kept samples' share within r_p is p, up to their own binomial noise and that of
-  // r_p (SE sqrt(p(1-p)/n) in probability): 4.5 SE of the sum, conservatively.
-  ASSERT_EQ(r.position.radii.size(), c.position_density.radii.size());
-  for (const auto& x : r.position.radii) {
-    double inside = 0;
-    for (const auto& p : r.position_samples) inside += (p - x0).norm() < x.radius;
-    const double m = static_cast<double>(r.position_samples.size()), p = x.probability;
-    const double n = static_cast<double>(c.monte_carlo.samples);
-    EXPECT_NEAR(inside / m, p, 4.5 * (std::sqrt(p * (1 - p) / m) + std::sqrt(p * (1 - p) / n)));
-    EXPECT_GT(x.standard_error, 0.0);
-  }
-  // The grid and each projection hold the same mass, 1 - mass_outside.
-  const auto& g = r.position.grid;
-  double mass = 0;
-  for (double v : r.position.density) mass += v * g.cell_volume();
-  EXPECT_NEAR(mass + r.position.mass_outside, 1.0, 1e-9);
-  EXPECT_LT(r.position.mass_outside, 0.01);
-  for (const auto& pr : r.position.projections) {
-    double m2 = 0;
-    for (double v : pr.density) m2 += v * g.step[pr.axes[0]] * g.step[pr.axes[1]];
-    EXPECT_NEAR(m2, mass, 1e-9);
-  }
-  EXPECT_EQ(r.position.regions.size(), c.position_density.regions.size());
-}
-
-INSTANTIATE_TEST_SUITE_P(Examples, SpatialExample,
-                         ::testing::Values("ur5", "ur5-large", "panda", "panda-realistic",
-                                           "arm7-urdf", "arm7-realistic"));
 
 }  // namespace
 }  // namespace kinerr
