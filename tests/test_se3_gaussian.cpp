@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "kinerr/circle/joint_error.hpp"
+#include "kinerr/circle/joint_error_families.hpp"
+#include "kinerr/core/quadrature.hpp"
 #include "kinerr/core/random.hpp"
 #include "kinerr/se3/gaussian.hpp"
 #include "kinerr/se3/sampling.hpp"
@@ -99,6 +101,63 @@ TEST(SE3Gaussian, SweepAgainstMonteCarlo) {
       for (double e : r.error) EXPECT_LT(e, 3.0 * r.noise) << "sd " << sd;
     if (sd >= 0.1) EXPECT_LT(r.error[2], r.error[0]) << "sd " << sd;
   }
+}
+
+// error_moments() against independent references. The 65536-point cdf quadrature
+// (error_moments_by_quadrature(), the only path before) is accurate for smooth densities its
+// panels (2 pi / 4096 = 0.088 deg) resolve: von Mises and wrapped normal at 2-10 deg, with
+// offsets, equal within 1e-12 absolute (rad, rad^2; measured <= 1e-14: E e^2 = pi^2 - 2 int e F
+// loses the digits of pi^2 / var). It misses narrower densities (0.005-0.01 deg: up to 6e-8
+// relative, measured) and every backlash (jumps inside panels: 1e-9 relative), so there the
+// references are the exact w^2 / 12 and mu, and for von Mises 2 int_0^cut t^2 f on 40 times
+// finer panels (within 1e-12 relative).
+TEST(SE3Gaussian, ClosedFormMomentsEqualTheQuadrature) {
+  const double deg = pi / 180;
+  auto shifted = [](const std::vector<AngleErrorModelPtr>& bases, std::vector<double> offsets) {
+    std::vector<AngleErrorModelPtr> out = bases;
+    for (const auto& b : bases)
+      for (double mu : offsets) out.push_back(std::make_shared<ShiftedAngleError>(b, mu));
+    return out;
+  };
+  const auto large = shifted({std::make_shared<VonMises>(1.0 / std::pow(2 * deg, 2)),
+                              std::make_shared<VonMises>(1.0 / std::pow(10 * deg, 2)),
+                              std::make_shared<WrappedNormal>(WrappedNormal::standard(5 * deg))},
+                             {10 * deg});
+  for (const auto& m : large) {
+    const ErrorMoments fast = error_moments(*m), slow = error_moments_by_quadrature(*m);
+    EXPECT_NEAR(fast.mean, slow.mean, 1e-12) << m->describe().dump();
+    EXPECT_NEAR(fast.variance, slow.variance, 1e-12) << m->describe().dump();
+  }
+  for (double sd : {0.005, 0.01}) {
+    const double kappa = 1.0 / std::pow(sd * deg, 2), cut = 2 * std::asin(std::sqrt(20.7 / kappa));
+    const auto vm = std::make_shared<VonMises>(kappa);
+    std::vector<double> x, w;
+    composite_gauss_legendre(0.0, cut, 40 * static_cast<int>(std::ceil(cut * std::sqrt(kappa))), 16,
+                             x, w);
+    double second = 0;
+    for (std::size_t k = 0; k < x.size(); ++k) second += 2 * w[k] * x[k] * x[k] * vm->pdf(x[k]);
+    for (const auto& m : shifted({vm}, {0.01 * deg, -0.1 * deg})) {
+      const ErrorMoments fast = error_moments(*m);
+      const double mu = m == vm ? 0.0 : static_cast<const ShiftedAngleError&>(*m).offset();
+      EXPECT_NEAR(fast.mean, mu, 1e-12 * sd * deg) << m->describe().dump();
+      EXPECT_NEAR(fast.variance, second, 1e-12 * second) << m->describe().dump();
+    }
+  }
+  for (double width : {1.0 / 60, 0.0167, 5.0, 40.0}) {
+    const auto u = std::make_shared<UniformBacklash>(width * deg);
+    for (const auto& m : shifted({u}, {0.02 * deg, -0.1 * deg, 10 * deg})) {
+      const ErrorMoments fast = error_moments(*m);
+      const double mu = m == u ? 0.0 : static_cast<const ShiftedAngleError&>(*m).offset();
+      EXPECT_NEAR(fast.mean, mu, 1e-12 * width * deg);
+      EXPECT_NEAR(fast.variance, std::pow(width * deg, 2) / 12, 1e-15 * std::pow(width * deg, 2));
+    }
+  }
+  // Factors computed once give the same end pose as the chain.
+  const SE3Chain chain = ur5(0.01);
+  const auto factors = gaussian_factors(chain);
+  for (auto order : {SE3GaussianOrder::first, SE3GaussianOrder::fourth})
+    EXPECT_EQ(propagate_gaussian(factors, order).covariance,
+              propagate_gaussian(chain, order).covariance);
 }
 
 }  // namespace

@@ -84,8 +84,11 @@ SpatialRunResult execute_spatial_run(const SpatialRunConfig& config) {
     result.position = position_density(chain, o, config.monte_carlo);
   }
   const SE3PositionGrid& grid = result.position.grid;
+  // The joints' error moments once for all orders.
+  const std::vector<SE3Gaussian> factors =
+      config.gaussian_orders.empty() ? std::vector<SE3Gaussian>{} : gaussian_factors(chain);
   for (const auto order : config.gaussian_orders) {
-    result.gaussians.push_back(propagate_gaussian(chain, order));
+    result.gaussians.push_back(propagate_gaussian(factors, order));
     SE3SamplingOptions g = config.monte_carlo;
     g.samples = std::min<std::size_t>(g.samples, 1'000'000);
     result.gaussian_positions.push_back(

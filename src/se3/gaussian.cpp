@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <vector>
 
+#include "kinerr/circle/joint_error_families.hpp"
 #include "kinerr/core/errors.hpp"
 #include "kinerr/core/quadrature.hpp"
 
@@ -123,14 +125,77 @@ SE3Gaussian compose(const SE3Gaussian& a, const SE3Gaussian& b, SE3GaussianOrder
   return out;
 }
 
-ErrorMoments error_moments(const AngleErrorModel& model) {
-  if (const auto* wn = dynamic_cast<const WrappedNormal*>(&model))
-    return {0.0, wn->stddev() * wn->stddev()};
-  const double int_f = integrate([&](double e) { return model.cdf(e); }, -pi, pi, 4096);
-  const double int_ef = integrate([&](double e) { return e * model.cdf(e); }, -pi, pi, 4096);
+ErrorMoments error_moments_by_quadrature(const AngleErrorModel& model) {
+  // One pass over the nodes: both integrals share each cdf value.
+  const auto& x = rule_nodes();
+  const auto& w = rule_weights();
+  constexpr int panels = 4096;
+  const double h = 2.0 * pi / panels;
+  double int_f = 0.0, int_ef = 0.0;
+  for (int p = 0; p < panels; ++p) {
+    const double mid = -pi + (p + 0.5) * h;
+    double sf = 0.0, sef = 0.0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double e = mid + 0.5 * h * x[i], f = model.cdf(e);
+      sf += w[i] * f;
+      sef += w[i] * e * f;
+    }
+    int_f += sf;
+    int_ef += sef;
+  }
+  int_f *= 0.5 * h;
+  int_ef *= 0.5 * h;
   const double mean = pi - int_f;
   const double second = pi * pi - 2.0 * int_ef;
   return {mean, std::max(second - mean * mean, 0.0)};
+}
+
+namespace {
+
+/// The moments of a model whose density is centred at 0 and vanishes (below 1e-18 of its peak)
+/// outside [-h, h], h < pi, with that h; nothing for other models.
+struct CentredMoments {
+  ErrorMoments moments;
+  double half_width = 0.0;
+};
+std::optional<CentredMoments> centred_moments(const AngleErrorModel& model) {
+  if (const auto* u = dynamic_cast<const UniformBacklash*>(&model)) {
+    if (!(u->width() < 2.0 * pi)) return std::nullopt;
+    return CentredMoments{{0.0, u->width() * u->width() / 12.0}, 0.5 * u->width()};
+  }
+  if (const auto* wn = dynamic_cast<const WrappedNormal*>(&model)) {
+    // exp(-x^2 / 2) < 1e-18 beyond 9.1 s.
+    return CentredMoments{{0.0, wn->stddev() * wn->stddev()}, 9.1 * wn->stddev()};
+  }
+  if (const auto* vm = dynamic_cast<const VonMises*>(&model)) {
+    // f(t) / f(0) = exp(-2 kappa sin^2(t/2)) < 1e-18 beyond the cut; E e^2 = 2 int_0^cut t^2 f
+    // by 16-point Gauss-Legendre on panels of at most one standard deviation (1 / sqrt(kappa)).
+    const double kappa = vm->kappa(), s = std::sqrt(20.7 / kappa);
+    if (s >= 1.0) return std::nullopt;
+    const double cut = 2.0 * std::asin(s);
+    const int panels = std::max(1, static_cast<int>(std::ceil(cut * std::sqrt(kappa))) + 1);
+    const double second =
+        2.0 * integrate([&](double t) { return t * t * vm->pdf(t); }, 0.0, cut, panels);
+    return CentredMoments{{0.0, second}, cut};
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+ErrorMoments error_moments(const AngleErrorModel& model) {
+  if (const auto* wn = dynamic_cast<const WrappedNormal*>(&model))
+    return {0.0, wn->stddev() * wn->stddev()};
+  if (const auto* shifted = dynamic_cast<const ShiftedAngleError*>(&model)) {
+    // e = wrap(mu + t): with no mass of t beyond pi - |mu| the wrap never acts, so the
+    // moments are (mu + E t, var t).
+    const auto c = centred_moments(*shifted->base());
+    const double mu = shifted->offset();
+    if (c && std::abs(mu) + c->half_width < pi) return {mu + c->moments.mean, c->moments.variance};
+  } else if (const auto c = centred_moments(model)) {
+    return c->moments;
+  }
+  return error_moments_by_quadrature(model);
 }
 
 ErrorMoments error_moments(const LengthErrorModel& model) {
@@ -167,7 +232,11 @@ std::vector<SE3Gaussian> gaussian_factors(const SE3Chain& chain) {
 }
 
 SE3Gaussian propagate_gaussian(const SE3Chain& chain, SE3GaussianOrder order) {
-  const std::vector<SE3Gaussian> factors = gaussian_factors(chain);
+  return propagate_gaussian(gaussian_factors(chain), order);
+}
+
+SE3Gaussian propagate_gaussian(std::span<const SE3Gaussian> factors, SE3GaussianOrder order) {
+  if (factors.empty()) throw InvalidInput("factors", "must not be empty");
   SE3Gaussian acc = factors.front();
   for (std::size_t k = 1; k < factors.size(); ++k) acc = compose(acc, factors[k], order);
   return acc;

@@ -31,14 +31,20 @@ const char* to_string(SE3GaussianOrder order);
 SE3Gaussian compose(const SE3Gaussian& a, const SE3Gaussian& b, SE3GaussianOrder order);
 
 /// Mean and variance of a joint error: a WrappedNormal gives (0, s^2) of its underlying normal;
-/// other angle models the moments of their density on [-pi, pi) (from cdf integrals,
-/// E e = pi - int F, E e^2 = pi^2 - 2 int e F, 4096 Gauss-Legendre panels); length models those
-/// of their density over support() (panels no wider than smoothness()).
+/// other angle models the moments of their density on [-pi, pi). In closed form or by a short
+/// quadrature where exact: uniform backlash (0, w^2 / 12); von Mises (0, 2 int_0^cut t^2 f) on
+/// panels of one standard deviation (f < 1e-18 f(0) beyond the cut); an offset mu of either, or of
+/// a wrapped normal, (mu, var) when no mass lies beyond pi - |mu|. Otherwise
+/// error_moments_by_quadrature(). Length models: the moments of their density over support()
+/// (panels no wider than smoothness()).
 struct ErrorMoments {
   double mean = 0.0;
   double variance = 0.0;
 };
 ErrorMoments error_moments(const AngleErrorModel& model);
+/// Any angle model, from cdf integrals: E e = pi - int F, E e^2 = pi^2 - 2 int e F on [-pi, pi)
+/// (4096 panels of 16-point Gauss-Legendre, 65536 cdf values; kinks and jumps cost little).
+ErrorMoments error_moments_by_quadrature(const AngleErrorModel& model);
 ErrorMoments error_moments(const LengthErrorModel& model);
 
 /// The factors of the chain as Gaussians, base first: base (exact); per joint
@@ -49,5 +55,7 @@ std::vector<SE3Gaussian> gaussian_factors(const SE3Chain& chain);
 
 /// The end pose: gaussian_factors() composed base to tip.
 SE3Gaussian propagate_gaussian(const SE3Chain& chain, SE3GaussianOrder order);
+/// The same from factors computed once (gaussian_factors(chain)), for several orders.
+SE3Gaussian propagate_gaussian(std::span<const SE3Gaussian> factors, SE3GaussianOrder order);
 
 }  // namespace kinerr
