@@ -91,13 +91,13 @@ inline std::vector<SpatialComparison> compare_with_independent_monte_carlo(
   for (std::size_t k = 0, a = 0; k < nb; ++k) {
     const SpatialAnswer& ans = r.answers[k];
     const std::string name =
-        "P(|x-x0|<" + std::to_string(ans.query.eps) +
-        (ans.query.delta ? ", angle<" + std::to_string(*ans.query.delta) + ")" : ")");
+        "P(‖x−x0‖ < " + std::to_string(ans.query.eps) +
+        (ans.query.delta ? ", angle < " + std::to_string(*ans.query.delta) + ")" : ")");
     out.push_back({name, ans.monte_carlo.probability, ans.monte_carlo.standard_error, p[k],
                    binomial(p[k], m)});
     if (!ans.query.delta) continue;
     const double pa = p[nb + a++];
-    const std::string an = "P(angle<" + std::to_string(*ans.query.delta) + ")";
+    const std::string an = "P(angle < " + std::to_string(*ans.query.delta) + ")";
     out.push_back({an + " MC", ans.monte_carlo_angle->probability,
                    ans.monte_carlo_angle->standard_error, pa, binomial(pa, m)});
     if (ans.so3_angle) out.push_back({an + " SO(3)", *ans.so3_angle, 0.0, pa, binomial(pa, m)});
