@@ -51,6 +51,7 @@ add_library(kinerr
   se3/sampling.cpp
   se3/gaussian.cpp
   se3/queries.cpp
+  se3/position_density.cpp
 )
 add_library(kinerr::kinerr ALIAS kinerr)
 # Nothing in these files reads errno: without it sqrt stays one instruction and exp, atan2 skip
@@ -90,6 +91,7 @@ add_library(kinerr_app
   app/io.cpp
   app/plot_canvas.cpp
   app/plot.cpp
+  app/plot_spatial.cpp
   app/sweep.cpp
   app/allocate_config.cpp
   app/allocate.cpp

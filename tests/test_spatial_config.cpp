@@ -1,13 +1,17 @@
 // Spatial configurations (app/spatial.hpp): the bad inputs of issue 14 item 9 give one
-// ConfigError naming the field or URDF element; the UR5 example's SO(3) angle law and its
-// queries agree with Monte Carlo.
+// ConfigError naming the field or URDF element; the axis map draws its cells. The examples'
+// checks against Monte Carlo are in test_spatial_examples.cpp.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 
+#include "kinerr/app/plot.hpp"
+#include "kinerr/app/plot_spatial.hpp"
 #include "kinerr/app/spatial.hpp"
 #include "kinerr/core/errors.hpp"
 
@@ -63,6 +67,26 @@ TEST(SpatialConfig, UnknownKeyAndTwoForms) {
                "chain.dh[0].offset", "unknown key");
   expect_error(kHead + "chain: {dh: [{a: 1, alpha: 0, d: 0, theta: 0}], urdf: x.urdf}\n", "chain",
                "exactly one of");
+}
+
+TEST(SpatialConfig, BadPositionDensity) {
+  const std::string chain = "chain: {dh: [{a: 1, alpha: 0, d: 0, theta: 0}]}\n";
+  expect_error(kHead + chain + "position_density: {cells: [10, 10]}\n", "position_density.cells",
+               "list of 3");
+  expect_error(kHead + chain + "position_density: {cells: [200, 200, 200]}\n",
+               "position_density.cells", "2^20");
+  expect_error(kHead + chain + "position_density: {half_width: [1, 0, 1]}\n",
+               "position_density.half_width", "> 0");
+  expect_error(kHead + chain + "position_density: {radii: [0.5, 1.2]}\n",
+               "position_density.radii[1]", "(0, 1)");
+  expect_error(kHead + chain + "position_density: {regions: [0]}\n", "position_density.regions[0]",
+               "(0, 1)");
+  const SpatialRunConfig c = parse_spatial_config(
+      kHead + chain + "position_density: {cells: [4, 5, 6], half_width: [1, 2, 3], radii: [0.3]}\n",
+      "t.yaml");
+  EXPECT_EQ(c.position_density.cells[1], 5u);
+  EXPECT_EQ((*c.position_density.half_width)[2], 3.0);
+  EXPECT_EQ(c.position_density.radii, std::vector<double>{0.3});
 }
 
 TEST(SpatialConfig, ParsesDhWithUnitsAndFamilies) {
@@ -136,59 +160,41 @@ TEST_F(SpatialUrdf, FloatingJointRefused) {
   EXPECT_NE(m.find("not supported"), std::string::npos) << m;
 }
 
-// The UR5 (realistic and large errors) and Panda examples (published DH tables) at 1e5 samples:
-// the exact SO(3) P(angle < delta) within 4 Monte Carlo standard errors (two or three queries, 4
-// SE: family-wise rate below 2e-4), the SO(3) angle density against the histogram by chi^2 per
-// degree of freedom (bins with >= 25 expected counts; 90 bins: chi^2/dof < 1.6 fails with
-// probability < 1e-4 under the null), and the ball queries against a count on the kept samples.
-class SpatialExample : public ::testing::TestWithParam<const char*> {};
-
-TEST_P(SpatialExample, AgreesWithMonteCarlo) {
-  SpatialRunConfig c =
-      load_spatial_config(std::string(KINERR_SOURCE_DIR) + "/examples/" + GetParam() + ".yaml");
-  c.monte_carlo.samples = 100000;
-  c.monte_carlo.seed = 2024;
-  c.gaussian_orders = {SE3GaussianOrder::first};
-  const SpatialRunResult r = execute_spatial_run(c);
-  const bool so3 = c.so3_band_limit.has_value();
-  int with_delta = 0;
-  for (const auto& a : r.answers) {
-    if (!a.query.delta || !so3) continue;
-    ++with_delta;
-    ASSERT_TRUE(a.so3_angle && a.monte_carlo_angle);
-    EXPECT_NEAR(*a.so3_angle, a.monte_carlo_angle->probability,
-                4 * a.monte_carlo_angle->standard_error);
-  }
-  if (so3) {
-    EXPECT_GE(with_delta, 2);
-    const double n = static_cast<double>(c.monte_carlo.samples), step = r.angle_max / c.angle_bins;
-    double chi2 = 0;
-    int dof = 0;
-    for (std::size_t j = 0; j < c.angle_bins; ++j) {
-      const double expected = r.angle_density_so3[j] * step * n;
-      if (expected < 25) continue;
-      const double observed = r.angle_density_mc[j] * step * n;
-      chi2 += (observed - expected) * (observed - expected) / expected;
-      ++dof;
+// The axis map draws cell (iz, ilongitude) as a block of about (520 / 36) x (260 / 18) pixels in
+// density_colour() of its value: one raised cell among ones shows as such a block, the others as
+// the rest of the two panels.
+TEST(SpatialPlot, AxisMapDrawsEachCellInItsColour) {
+  const int nl = 36, nz = 18;
+  std::vector<double> values(nl * nz, 1.0);
+  values[0] = 3.0;  // iz = 0 (z near -1, bottom), longitude near -180 deg (left)
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("kinerr-axis-" + std::to_string(::getpid()));
+  const auto path = dir / "axis.png";
+  write_axis_map_figure(path, "t", {{&values, "a"}, {&values, "b"}}, nl, nz);
+  const PngImage png = read_png(path);
+  // Cairo rounds colour channels to 8 bits its own way: within one level.
+  auto near = [](std::uint32_t p, double v) {
+    const Colour c = density_colour(v, 0.0, 3.0);
+    const double want[3] = {c.r, c.g, c.b};
+    for (int k = 0; k < 3; ++k) {
+      const double got = static_cast<double>((p >> (16 - 8 * k)) & 0xFFu);
+      if (std::abs(got - want[k] * 255.0) > 1.0) return false;
     }
-    ASSERT_GT(dof, 30);
-    EXPECT_LT(chi2 / dof, 1.6) << "chi2/dof " << chi2 / dof;
+    return true;
+  };
+  long high = 0, one = 0;
+  for (std::uint32_t p : png.pixels) {
+    high += near(p, 3.0);
+    one += near(p, 1.0);
   }
-  // Position queries: an independent count on the first 20000 samples (a subset of the same
-  // stream; the difference has SE sqrt(p(1-p)(1/m - 1/n))).
-  const Eigen::Vector3d x0 = r.summary.nominal.translation();
-  for (const auto& a : r.answers) {
-    if (a.query.delta) continue;
-    double inside = 0;
-    for (const auto& p : r.position_samples) inside += (p - x0).norm() < a.query.eps;
-    const double n = static_cast<double>(c.monte_carlo.samples);
-    const double m = static_cast<double>(r.position_samples.size()), p = a.monte_carlo.probability;
-    EXPECT_NEAR(inside / m, p, 4.5 * std::sqrt(p * (1 - p) * (1 / m - 1 / n)) + 1e-12);
-  }
+  const double cell = (520.0 / nl) * (260.0 / nz);  // ~209 pixels
+  // Two panels; the colour bar also shows both colours in a few rows each.
+  EXPECT_NEAR(static_cast<double>(high), 2 * cell, 0.35 * cell);
+  EXPECT_NEAR(static_cast<double>(one), 2 * (nl * nz - 1) * cell, 0.05 * 2 * nl * nz * cell);
+  EXPECT_THROW(write_axis_map_figure(path, "t", {{&values, "a"}}, nl, nz + 1), InvalidInput);
+  EXPECT_THROW(write_axis_map_figure(path, "t", {}, nl, nz), InvalidInput);
+  std::filesystem::remove_all(dir);
 }
-
-INSTANTIATE_TEST_SUITE_P(Examples, SpatialExample,
-                         ::testing::Values("ur5", "ur5-large", "panda", "arm7-urdf"));
 
 }  // namespace
 }  // namespace kinerr

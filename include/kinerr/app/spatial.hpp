@@ -3,6 +3,7 @@
 // a product of exponentials or a URDF file (docs/config.md, "Spatial arms"). The run answers the
 // tool-point ball queries by Monte Carlo (with standard errors), side by side with the Gaussian
 // orders, and the rotation-angle error by the exact SO(3) harmonic path beside Monte Carlo's.
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -16,6 +17,7 @@
 #include "kinerr/core/grid.hpp"
 #include "kinerr/se3/chain.hpp"
 #include "kinerr/se3/gaussian.hpp"
+#include "kinerr/se3/position_density.hpp"
 #include "kinerr/se3/queries.hpp"
 #include "kinerr/se3/sampling.hpp"
 
@@ -33,6 +35,16 @@ struct SpatialQuery {
   std::optional<Eigen::Vector3d> centre;  ///< base frame, length unit
 };
 
+/// The tool-point grid (`position_density:`): a box about the Monte Carlo mean position of
+/// +- half_width (default: 5 standard deviations of each coordinate), radii about the nominal
+/// tool point and highest-density regions.
+struct SpatialPositionDensityConfig {
+  std::array<std::size_t, 3> cells{40, 40, 40};
+  std::optional<Eigen::Vector3d> half_width;  ///< length unit
+  std::vector<double> radii{0.5, 0.9, 0.99};
+  std::vector<double> regions{0.5, 0.9};
+};
+
 struct SpatialRunConfig {
   std::string name = "run";
   std::string source;
@@ -43,9 +55,12 @@ struct SpatialRunConfig {
   SE3SamplingOptions monte_carlo;
   std::vector<SE3GaussianOrder> gaussian_orders;
   std::optional<int> so3_band_limit;  ///< methods.so3_orientation.band_limit
-  std::size_t angle_bins = 90;        ///< bins of the angle-error density on [0, omega_max]
-  std::optional<double> angle_max;    ///< rad; default: from the Monte Carlo sample
+  /// methods.so3_orientation.axis_map: also the SO(3) axis cell averages (seconds at L = 64).
+  bool so3_axis_map = false;
+  std::size_t angle_bins = 90;      ///< bins of the angle-error density on [0, omega_max]
+  std::optional<double> angle_max;  ///< rad; default: from the Monte Carlo sample
   std::vector<SpatialQuery> queries;
+  SpatialPositionDensityConfig position_density;
   bool npy = true, png = true, report = true;
 };
 
@@ -74,12 +89,20 @@ struct SpatialAnswer {
 struct SpatialRunResult {
   SpatialRunConfig config;
   SE3MonteCarloSummary summary;
+  SE3PositionDensity position;         ///< the grid, its projections, radii and regions
   std::vector<SE3Gaussian> gaussians;  ///< one per config.gaussian_orders
+  /// Per Gaussian order: its tool-point mean, covariance and radii (sampled, same probabilities).
+  std::vector<SE3GaussianPosition> gaussian_positions;
   std::vector<SpatialAnswer> answers;
-  double angle_max = 0.0;                         ///< rad: the angle-density range [0, angle_max]
-  std::vector<double> angle_density_mc;           ///< per bin, w.r.t. d omega (histogram)
-  std::vector<double> angle_density_mc_se;        ///< binomial standard error per bin
-  std::vector<double> angle_density_so3;          ///< cell averages from the SO(3) series
+  double angle_max = 0.0;                   ///< rad: the angle-density range [0, angle_max]
+  std::vector<double> angle_density_mc;     ///< per bin, w.r.t. d omega (histogram)
+  std::vector<double> angle_density_mc_se;  ///< binomial standard error per bin
+  std::vector<double> angle_density_so3;    ///< cell averages from the SO(3) series
+  /// Rotation-axis distribution of E = R_nom^T R_end on the equal-area map (so3/marginals.hpp):
+  /// the Monte Carlo histogram (w.r.t. the normalised area) and, with so3_axis_map, the SO(3)
+  /// cell averages.
+  int axis_longitude_bins = 36, axis_z_bins = 18;
+  std::vector<double> axis_density_mc, axis_density_so3;
   std::vector<Eigen::Vector3d> position_samples;  ///< first samples, for the picture
   std::vector<Eigen::Vector3d> nominal_joints;    ///< nominal joint origins, base to tool
   double seconds = 0.0;
@@ -89,8 +112,11 @@ SpatialRunResult execute_spatial_run(const SpatialRunConfig& config);
 std::string format_spatial_summary(const SpatialRunResult& result);
 nlohmann::json spatial_report(const SpatialRunResult& result);
 /// One density file of a spatial run: NAME-STEM.npy with its sidecar (density_sidecar(density,
-/// extra)); STEM is "angle-error-monte_carlo", "angle-error-so3" (with so3_orientation) or
-/// "position-xy", "position-xz", "position-yz".
+/// extra)); STEM is "angle-error-monte_carlo", "angle-error-so3" (with so3_orientation),
+/// "position-xy", "position-xz", "position-yz" (the picture's arm-scale histograms of the kept
+/// samples) and "position-grid-xy", ... with "position-grid-xy-se", ... (the grid's projections
+/// and their standard errors). The 3-D grid itself (NAME-position-grid.npy, -se.npy) is written
+/// by write_spatial_outputs() only: GridDensity has no 3-D Cartesian kind.
 struct SpatialDensity {
   std::string stem;
   GridDensity density;
@@ -99,7 +125,10 @@ struct SpatialDensity {
 /// The densities write_spatial_outputs() writes, in that order (one place builds them for the
 /// files and for Python).
 std::vector<SpatialDensity> spatial_densities(const SpatialRunResult& result);
-/// NAME-report.json, NAME-angle-error-{so3,monte_carlo}.npy/.json, NAME-spatial.png.
+/// NAME-report.json, the densities above as NAME-STEM.npy/.json, NAME-position-grid.npy/-se.npy/
+/// .json, and the pictures NAME-position-{xy,xz,yz}.png (arm scale, nominal arm drawn),
+/// NAME-position-grid-{xy,xz,yz}.png (Monte Carlo beside each Gaussian order),
+/// NAME-angle-error.png.
 void write_spatial_outputs(const SpatialRunResult& result, const std::filesystem::path& directory);
 
 }  // namespace kinerr
