@@ -15,7 +15,6 @@ add_library(kinerr
   core/quadrature.cpp
   core/sobol.cpp
   core/simd_kernels.cpp
-  core/sincos.cpp
   circle/joint_error.cpp
   circle/joint_error_families.cpp
   circle/line_error.cpp
@@ -58,6 +57,11 @@ add_library(kinerr::kinerr ALIAS kinerr)
 # libm's errno wrappers (the exact reference's quadrature spends a third of its time in them).
 # The values are the same: the same correctly rounded sqrt and the same libm kernels.
 set_source_files_properties(core/bessel.cpp se2/exact.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# The SE(3) sampler's blocks vectorise only without errno (sqrt, log) and when comparisons may not
+# trap (detail::sincos_in_range()'s range select is then if-converted); nothing in kinerr reads
+# errno or enables FP traps.
+set_source_files_properties(se3/sampling.cpp PROPERTIES COMPILE_OPTIONS
+                            "-fno-math-errno;-fno-trapping-math")
 if(KINERR_ENABLE_OPENMP)
   find_package(OpenMP REQUIRED)
   target_link_libraries(kinerr PRIVATE OpenMP::OpenMP_CXX)

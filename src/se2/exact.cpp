@@ -59,7 +59,7 @@ double gauss_kronrod(const F& f, double a, double b, double rel, double abs_per_
 }
 
 constexpr int kMaxBisections = 30;
-constexpr int kCoarseSamples = 32;       // samples per half that place the initial panels
+constexpr int kCoarseSamples = 16;       // samples per half that place the initial panels
 constexpr double kWidthsPerPanel = 4.0;  // each angle moves at most this many widths per panel
 constexpr int kMaxPanels = 256;
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -88,14 +89,12 @@ void box_muller_block(const std::uint64_t* __restrict words, double* __restrict 
   for (std::size_t i = 0; i < h; ++i) {
     const std::uint64_t b1 = (words[2 * i] >> 12) | 0x3FF0000000000000ULL;
     const std::uint64_t b2 = (words[2 * i + 1] >> 12) | 0x3FF0000000000000ULL;
-    double u1, u2;
-    std::memcpy(&u1, &b1, 8);
-    std::memcpy(&u2, &b2, 8);
-    u1 = (u1 - 1.0) + 0x1.0p-53;
-    u2 = u2 - 1.5;
+    // Uniforms in [1, 2) from the top 52 bits (bit_cast, not memcpy: no address, so it vectorises).
+    const double u1 = (std::bit_cast<double>(b1) - 1.0) + 0x1.0p-53;
+    const double u2 = std::bit_cast<double>(b2) - 1.5;
     const double r = std::sqrt(-2.0 * log_poly(u1));
     double s, c;
-    detail::sincos_fast(2.0 * std::numbers::pi * u2, s, c);
+    detail::sincos_in_range(2.0 * std::numbers::pi * u2, s, c);
     z[i] = r * c;
     z[h + i] = r * s;
   }
@@ -109,7 +108,7 @@ void rotate_z_block(double* __restrict r0, double* __restrict r1, double* __rest
 #pragma omp simd
   for (std::size_t i = 0; i < n; ++i) {
     double se, ce;
-    detail::sincos_fast(e[i], se, ce);
+    detail::sincos_in_range(e[i], se, ce);  // every error drawn above is an angle on the circle
     const double c = cn * ce - sn * se, s = sn * ce + cn * se;
     const double a0 = r0[i], a1 = r1[i], b0 = r3[i], b1 = r4[i], c0 = r6[i], c1 = r7[i];
     r0[i] = c * a0 + s * a1, r1[i] = c * a1 - s * a0;
