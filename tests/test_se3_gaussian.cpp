@@ -16,25 +16,12 @@
 #include "kinerr/core/random.hpp"
 #include "kinerr/se3/gaussian.hpp"
 #include "kinerr/se3/sampling.hpp"
+#include "se3_test_arms.hpp"
 
 namespace kinerr {
 namespace {
 
 constexpr double pi = std::numbers::pi;
-
-SE3Chain ur5(double sd) {
-  const double a[] = {0, -0.425, -0.39225, 0, 0, 0};
-  const double d[] = {0.089159, 0, 0, 0.10915, 0.09465, 0.0823};
-  const double alpha[] = {pi / 2, 0, 0, pi / 2, -pi / 2, 0};
-  std::vector<DHRow> rows;
-  for (int k = 0; k < 6; ++k)
-    rows.push_back({a[k], alpha[k], d[k], 0.0, SE3JointType::revolute, ""});
-  SE3Chain chain = dh_chain(rows, DHConvention::standard);
-  chain.set_q(std::vector<double>{0.3, -1.2, 1.4, -0.8, 1.1, 0.4});
-  for (auto& j : chain.joints)
-    j.angle_error = std::make_shared<WrappedNormal>(WrappedNormal::standard(sd));
-  return chain;
-}
 
 Matrix6d random_spd(Rng& rng, double scale) {
   Matrix6d a;
@@ -79,7 +66,7 @@ struct SweepRow {
 };
 
 SweepRow sweep_row(double sd, std::size_t n) {
-  const SE3Chain chain = ur5(sd);
+  const SE3Chain chain = kinerr::testing::ur5_test_arm(sd);
   const auto mc = monte_carlo_summary(chain, {n, 2024, 2});
   const Matrix6d m = mc.xi_covariance + mc.xi_mean * mc.xi_mean.transpose();
   SweepRow row{sd, m.norm(), {}, mc.xi_covariance_se.norm() / m.norm()};
@@ -153,7 +140,7 @@ TEST(SE3Gaussian, ClosedFormMomentsEqualTheQuadrature) {
     }
   }
   // Factors computed once give the same end pose as the chain.
-  const SE3Chain chain = ur5(0.01);
+  const SE3Chain chain = kinerr::testing::ur5_test_arm(0.01);
   const auto factors = gaussian_factors(chain);
   for (auto order : {SE3GaussianOrder::first, SE3GaussianOrder::fourth})
     EXPECT_EQ(propagate_gaussian(factors, order).covariance,

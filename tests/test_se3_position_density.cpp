@@ -18,6 +18,7 @@
 #include "kinerr/core/errors.hpp"
 #include "kinerr/se3/position_density.hpp"
 #include "kinerr/se3/queries.hpp"
+#include "se3_test_arms.hpp"
 
 namespace kinerr {
 namespace {
@@ -214,23 +215,9 @@ TEST(SE3PositionDensity, ExponentialCoordinateMomentsMatchTheAdjointCovariance) 
   }
 }
 
-SE3Chain ur5_large(double s) {
-  const double a[] = {0, -0.425, -0.39225, 0, 0, 0};
-  const double d[] = {0.089159, 0, 0, 0.10915, 0.09465, 0.0823};
-  const double alpha[] = {pi / 2, 0, 0, pi / 2, -pi / 2, 0};
-  std::vector<DHRow> rows;
-  for (int k = 0; k < 6; ++k)
-    rows.push_back({a[k], alpha[k], d[k], 0.0, SE3JointType::revolute, ""});
-  SE3Chain chain = dh_chain(rows, DHConvention::standard);
-  chain.set_q(std::vector<double>{0.3, -1.2, 1.4, -0.8, 1.1, 0.4});
-  for (auto& j : chain.joints)
-    j.angle_error = std::make_shared<WrappedNormal>(WrappedNormal::standard(s));
-  return chain;
-}
-
 TEST(SE3PositionDensity, UR5LargeErrorsMatchASeparateMonteCarlo) {
   const double s = 10.0 * pi / 180.0;
-  const SE3Chain chain = ur5_large(s);
+  const SE3Chain chain = kinerr::testing::ur5_test_arm(s);
   const std::size_t n = 200000;
   // The reference: normal joint angles through chain.forward (the wrap does not move a pose).
   std::mt19937_64 gen(20261220);
@@ -293,7 +280,7 @@ TEST(SE3PositionDensity, UR5LargeErrorsMatchASeparateMonteCarlo) {
 }
 
 TEST(SE3PositionDensity, BitIdenticalForAnyThreadCountAndSobolAgrees) {
-  const SE3Chain chain = ur5_large(2.0 * pi / 180.0);
+  const SE3Chain chain = kinerr::testing::ur5_test_arm(2.0 * pi / 180.0);
   SE3PositionDensityOptions o;
   o.grid = SE3PositionGrid::centred(chain.nominal().translation(), Eigen::Vector3d::Constant(0.08),
                                     {12, 12, 12});
@@ -315,7 +302,7 @@ TEST(SE3PositionDensity, BitIdenticalForAnyThreadCountAndSobolAgrees) {
 }
 
 TEST(SE3PositionDensity, BadOptionsNameTheField) {
-  const SE3Chain chain = ur5_large(0.01);
+  const SE3Chain chain = kinerr::testing::ur5_test_arm(0.01);
   auto field_of = [&](const SE3PositionDensityOptions& o, std::size_t samples) {
     try {
       position_density(chain, o, {samples, 1, 1});

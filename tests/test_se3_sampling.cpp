@@ -13,29 +13,17 @@
 #include "kinerr/core/parallel.hpp"
 #include "kinerr/se3/chain.hpp"
 #include "kinerr/se3/sampling.hpp"
+#include "se3_test_arms.hpp"
 
 namespace kinerr {
 namespace {
 
-constexpr double pi = std::numbers::pi;
 // Family-wise bound for the handful of moment checks per test (Bonferroni over <= 40
 // comparisons at two-sided 1e-4: z = 4.4; we take 4.5).
 constexpr double kZ = 4.5;
 
-SE3Chain ur5() {
-  const double a[] = {0, -0.425, -0.39225, 0, 0, 0};
-  const double d[] = {0.089159, 0, 0, 0.10915, 0.09465, 0.0823};
-  const double alpha[] = {pi / 2, 0, 0, pi / 2, -pi / 2, 0};
-  std::vector<DHRow> rows;
-  for (int k = 0; k < 6; ++k)
-    rows.push_back({a[k], alpha[k], d[k], 0.0, SE3JointType::revolute, ""});
-  SE3Chain chain = dh_chain(rows, DHConvention::standard);
-  chain.set_q(std::vector<double>{0.3, -1.2, 1.4, -0.8, 1.1, 0.4});
-  return chain;
-}
-
 TEST(SE3Sampling, WithoutErrorsEverySampleIsTheNominalPose) {
-  SE3Chain chain = ur5();
+  SE3Chain chain = kinerr::testing::ur5_test_arm();
   chain.base = se3_exp((Vector6d() << 0.1, 0.2, 0.3, 0.4, 0.5, 0.6).finished());
   chain.tool = SE3::translation(Eigen::Vector3d(0, 0, 0.15));
   // A prismatic joint and an off-origin PoE-style screw exercise the frame changes.
@@ -60,7 +48,7 @@ TEST(SE3Sampling, WithoutErrorsEverySampleIsTheNominalPose) {
 }
 
 TEST(SE3Sampling, BitIdenticalForAnyThreadCount) {
-  SE3Chain chain = ur5();
+  SE3Chain chain = kinerr::testing::ur5_test_arm();
   for (auto& j : chain.joints) j.angle_error = std::make_shared<VonMises>(400.0);
   const SE3SamplingPlan plan(chain);
   const std::size_t n = 20000;

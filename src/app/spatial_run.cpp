@@ -449,6 +449,14 @@ void write_spatial_outputs(const SpatialRunResult& r, const std::filesystem::pat
     const GridDensity* so3 =
         densities[1].stem == "angle-error-so3" ? &densities[1].density : nullptr;
     const int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+    // The nominal arm's joints projected onto plane k (xy, xz, yz), drawn into every projection.
+    auto nominal_arm = [&](std::size_t k) {
+      PolylineOverlay arm;
+      for (const auto& p : r.nominal_joints)
+        arm.points.emplace_back(p[pairs[k][0]], p[pairs[k][1]]);
+      arm.label = "nominal arm";
+      return arm;
+    };
     for (std::size_t k = 0; k < 3; ++k) {
       const GridDensity& projection = densities[densities.size() - 9 + k].density;
       DensityFigure fig;
@@ -456,11 +464,7 @@ void write_spatial_outputs(const SpatialRunResult& r, const std::filesystem::pat
                   projection.axes[1].name + " projection (Monte Carlo), nominal arm";
       fig.panels = {{&projection, "monte_carlo"}};
       fig.length_unit = r.config.length_unit;
-      PolylineOverlay arm;
-      for (const auto& p : r.nominal_joints)
-        arm.points.emplace_back(p[pairs[k][0]], p[pairs[k][1]]);
-      arm.label = "nominal arm";
-      fig.polylines.push_back(arm);
+      fig.polylines.push_back(nominal_arm(k));
       write_density_figure(
           dir / (name + "-position-" + projection.axes[0].name + projection.axes[1].name + ".png"),
           fig);
@@ -484,11 +488,7 @@ void write_spatial_outputs(const SpatialRunResult& r, const std::filesystem::pat
         fig.panels.push_back(
             {&gauss[g], std::string("Gaussian ") + to_string(r.config.gaussian_orders[g])});
       fig.length_unit = r.config.length_unit;
-      PolylineOverlay arm;
-      for (const auto& p : r.nominal_joints)
-        arm.points.emplace_back(p[pairs[k][0]], p[pairs[k][1]]);
-      arm.label = "nominal arm";
-      fig.polylines.push_back(arm);
+      fig.polylines.push_back(nominal_arm(k));
       write_density_figure(dir / (name + "-position-grid-" + plane + ".png"), fig);
     }
     std::vector<AxisMapPanel> axis{{&r.axis_density_mc, "Monte Carlo"}};
